@@ -17,7 +17,14 @@ import math
 import os
 import sys
 
-import numpy as np
+# One BLAS thread unless the user asked otherwise. After an IPOPT solve, NumPy's threaded
+# OpenBLAS was measured to make the small LAPACK calls of the Floquet analysis up to 450x
+# slower on a loaded 2-core machine (docs/performance.md, "BLAS threads"); the blade
+# problems here are far too small for threaded BLAS to pay. Must precede the NumPy import.
+for _var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS"):
+    os.environ.setdefault(_var, "1")
+
+import numpy as np  # noqa: E402
 
 from .choices import AERO_THEORIES, STRUCTURES
 from .errors import CasrotorError, InputError
