@@ -1,14 +1,23 @@
-"""C2 periodic smoothing splines of the static tables, as CasADi functions of alpha.
+"""C4 periodic smoothing splines of the static tables, as CasADi functions of alpha.
 
-A periodic cubic B-spline s(alpha) (period 2 pi, knots at the table's angles, thinned to at
+A periodic quintic B-spline s(alpha) (period 2 pi, knots at the table's angles, thinned to at
 least ``min_knot_deg`` apart) minimises
 
     sum_i (s(alpha_i) - y_i)^2 + mu * int_{-pi}^{pi} s''(alpha)^2 d alpha,
     mu = (points per radian, mean) * (smoothing_deg in rad)^4,
 
 so ``smoothing_deg`` is roughly the half-width over which a kink of the table is rounded.
-Cubic B-splines with simple knots are C2 everywhere; the coefficient vector is periodic, so
-s and its first two derivatives match at alpha = +-pi too (reverse flow has no seam).
+Quintic B-splines with simple knots are C4 everywhere; the coefficient vector is periodic, so
+s and its first four derivatives match at alpha = +-pi too (reverse flow has no seam).
+
+Why quintic: the angle of attack sweeps through dozens of knots per revolution, and at each
+knot the first discontinuous derivative of the spline becomes a discontinuity of that order in
+the blade's right-hand side. That, not the collocation degree, bounds how fast collocation
+converges. With cubic splines (C2, the third derivative jumps) the rigid-blade quasisteady
+lag damping converged at about third order (error 1.6e-4 1/s at N = 40, 1.6e-5 at N = 80,
+against shooting); with quintic ones (C4) at fifth to seventh order (2.6e-5 at N = 40, 2.4e-7
+at N = 80), and CVODES needs fewer steps (docs/performance.md, "Smoothness of the static
+fits").
 
 CasADi: the spline is a ``ca.bspline`` MX node wrapped in a Function with ``never_inline``;
 called with SX it becomes an SX call node, so it can sit in SX graphs (section theories), be
@@ -27,12 +36,12 @@ from scipy.interpolate import BSpline
 
 from .airfoil import AirfoilTable
 
-DEGREE = 3
+DEGREE = 5
 TWO_PI = 2.0 * math.pi
 
 
 class PeriodicSpline:
-    """Periodic cubic spline on knots ``knots`` (rad, sorted, in [-pi, pi)), coefficients ``coef``."""
+    """Periodic quintic spline on knots ``knots`` (rad, sorted, in [-pi, pi)), coefficients ``coef``."""
 
     def __init__(self, knots, coef, name="s"):
         self.knots = np.asarray(knots, float)
@@ -69,12 +78,14 @@ class PeriodicSpline:
         ext, _ = _extend(knots, np.zeros(n))
         basis = _periodic_basis(ext, n)
         design = basis(a)
-        # int s''^2 exactly: s'' is piecewise linear, 2-point Gauss per interval is exact.
+        # int s''^2 exactly: s'' is a polynomial of degree DEGREE - 2 on each knot interval,
+        # so s''^2 has degree 2 DEGREE - 4, which n-point Gauss integrates exactly for
+        # 2 n - 1 >= 2 DEGREE - 4.
         edges = np.append(knots, knots[0] + TWO_PI)
-        g = np.array([-1.0, 1.0]) / math.sqrt(3.0)
+        g, gw = np.polynomial.legendre.leggauss(DEGREE - 1)
         mid, half = 0.5 * (edges[1:] + edges[:-1]), 0.5 * np.diff(edges)
         xq = (mid[:, None] + half[:, None] * g[None, :]).ravel()
-        wq = np.repeat(half, 2)
+        wq = (half[:, None] * gw[None, :]).ravel()
         d2 = basis(xq, nu=2)
         mu = (a.size / TWO_PI) * math.radians(smoothing_deg) ** 4
         lhs = design.T @ design + mu * (d2.T * wq) @ d2

@@ -1,4 +1,4 @@
-"""Smooth static fits: C2 across knots, periodic seam, CasADi derivatives vs differences."""
+"""Smooth static fits: C4 across knots, periodic seam, CasADi derivatives vs differences."""
 
 import math
 
@@ -22,28 +22,28 @@ def test_fit_close_to_table(name):
 
 
 @pytest.mark.parametrize("name", AIRFOILS)
-def test_second_derivative_continuous_across_knots(name):
-    """Finite-difference second derivatives just left and right of every knot (the table
-    angles) agree: no jump in s'' (a kinked or C1 fit would show O(1) jumps here)."""
+def test_fourth_derivative_continuous_across_knots(name):
+    """The spline's own fourth derivative just left and right of every knot (the table
+    angles) agrees, while the fifth jumps: the fit is C4 and no smoother (a cubic fit would
+    show jumps of the third derivative here). C4 matters: it sets the collocation
+    convergence order on stall aerodynamics (casrotor.aero.smooth docstring)."""
     af = smooth_airfoil(name)
     for spl in (af.cl, af.cd, af.cm):
-        knots = spl.knots
-        h, eps = 1e-4, 2e-4
-        left = knots - eps
-        right = knots + eps
-        fd2 = lambda x: (spl.numeric(x + h) - 2 * spl.numeric(x) + spl.numeric(x - h)) / h ** 2  # noqa
-        jump = np.abs(fd2(right) - fd2(left))
-        scale = np.max(np.abs(spl.numeric(knots, nu=2))) + 1.0
-        # third derivative is bounded, so the change over 2*eps is O(eps * |s'''|)
-        s3 = np.max(np.abs(spl.numeric(np.linspace(-math.pi, math.pi, 20001), nu=3)))
-        assert np.all(jump <= 2 * eps * s3 + 1e-3 * scale), (spl.name, jump.max())
+        knots = spl.knots[1:-1]
+        eps = 1e-7
+        jump4 = np.abs(spl.numeric(knots + eps, nu=4) - spl.numeric(knots - eps, nu=4))
+        s5 = np.max(np.abs(spl.numeric(np.linspace(-math.pi, math.pi, 20001), nu=5)))
+        # a continuous fourth derivative changes by at most 2 eps max|s^(5)| across a knot
+        assert np.all(jump4 <= 2 * eps * s5 * (1 + 1e-6) + 1e-9), (spl.name, jump4.max())
+        jump5 = np.abs(spl.numeric(knots + eps, nu=5) - spl.numeric(knots - eps, nu=5))
+        assert jump5.max() > 1e-3 * s5, spl.name  # the check can see a jump where there is one
 
 
 @pytest.mark.parametrize("name", AIRFOILS)
 def test_periodic_seam(name):
     af = smooth_airfoil(name)
     for spl in (af.cl, af.cd, af.cm):
-        for nu in (0, 1, 2):
+        for nu in (0, 1, 2, 3, 4):
             a, b = spl.numeric(-math.pi + 1e-9, nu), spl.numeric(math.pi - 1e-9, nu)
             assert abs(a - b) < 1e-5 * (1 + abs(a))
 
