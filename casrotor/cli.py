@@ -116,8 +116,8 @@ def build_parser() -> argparse.ArgumentParser:
     sw.add_argument("--no-progress", action="store_true")
     sw.add_argument("--resume", action="store_true", help="continue an interrupted sweep in --out")
     sw.add_argument("--overwrite", action="store_true", help="replace a sweep already in --out")
-    from . import cli_airfoil, cli_design, cli_figures, cli_structure
-    for module in (cli_structure, cli_airfoil, cli_figures, cli_design):
+    from . import cli_airfoil, cli_bench, cli_design, cli_figures, cli_structure
+    for module in (cli_structure, cli_airfoil, cli_figures, cli_design, cli_bench):
         module.register(sub)
     return parser
 
