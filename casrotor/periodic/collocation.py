@@ -62,7 +62,10 @@ def collocation_coefficients(degree: int, scheme: str):
 @dataclass(frozen=True)
 class Collocation:
     """Periodic collocation: `intervals` N, polynomial `degree` d, `scheme` legendre|radau;
-    IPOPT tolerance `tol` on the equations; extra IPOPT options in `ipopt`."""
+    IPOPT tolerance `tol` on the equations; extra IPOPT options in `ipopt`. `jit`: evaluate
+    the per-point right-hand side and its Jacobian by compiled C code (casrotor.periodic.
+    compiled; needs a C compiler, compiles once per model and caches the library on disk;
+    same arithmetic, 4-10x faster evaluation)."""
 
     intervals: int = 40
     degree: int = 4
@@ -71,6 +74,7 @@ class Collocation:
     max_iter: int = 200
     ipopt: dict = field(default_factory=dict)
     name: str = "collocation"
+    jit: bool = False
 
     def __post_init__(self):
         if self.intervals < 2:
@@ -81,7 +85,7 @@ class Collocation:
             raise InputError(f"collocation: scheme must be legendre or radau, got {self.scheme!r}")
 
     def __hash__(self):
-        return hash((self.intervals, self.degree, self.scheme, self.tol, self.max_iter))
+        return hash((self.intervals, self.degree, self.scheme, self.tol, self.max_iter, self.jit))
 
     # ------------------------------------------------------------------ transcription
     def times(self, period: float):
@@ -97,7 +101,7 @@ class Collocation:
         d fh / d(x, z)), and the sparsity of that block. Both are formed after
         common-subexpression elimination: the blade models repeat subexpressions inside f and
         between f and h (flap-lag-torsion: 47k -> 20k instructions for fh)."""
-        key = ("point", id(problem.rhs), id(problem.outputs))
+        key = ("point", id(problem.rhs), id(problem.outputs), self.jit)
         hit = _SOLVERS.get(key)
         if hit is not None:
             return hit
@@ -112,6 +116,9 @@ class Collocation:
         names = ["x", "t", "z", "p"]
         nominal = ca.Function("colloc_point", [x, t, z, p], [fh], names, ["fh"])
         jacobian = ca.Function("colloc_point_jac", [x, t, z, p], [fh, jac.nz[:]], names, ["fh", "jac_nz"])
+        if self.jit:
+            from .compiled import compile_function
+            nominal, jacobian = compile_function(nominal), compile_function(jacobian)
         hit = (nominal, jacobian, jac.sparsity())
         _SOLVERS[key] = hit
         _KEEPALIVE.append((problem.rhs, problem.outputs))
@@ -251,8 +258,20 @@ class Collocation:
         nlp = {"x": w, "p": p, "f": 0, "g": g}
         opts = {"ipopt.tol": self.tol, "ipopt.constr_viol_tol": self.tol, "ipopt.max_iter": self.max_iter,
                 "ipopt.print_level": 0, "print_time": False, "ipopt.sb": "yes",
-                "ipopt.hessian_approximation": "limited-memory",
                 "jac_g": JG, "calc_lam_p": False, "calc_lam_x": False, "no_nlp_grad": True}
+        if w.numel() == g.numel():
+            # A square system (no objective, as many equations as unknowns): with a nonsingular
+            # Jacobian the step solves J dw = -g whatever the Hessian block of the KKT matrix
+            # is, so give IPOPT an exact, structurally empty Hessian. A limited-memory one
+            # costs ~2 x 6 extra back-solves per iteration in IPOPT's low-rank augmented
+            # solver (largest model: 0.5 s of a 1.1 s step; docs/performance.md).
+            lam_g = ca.MX.sym("lam_g", g.numel())
+            zero = ca.Function("zero_hessian", [w, p, ca.MX.sym("lam_f"), lam_g],
+                               [ca.MX(w.numel(), w.numel())],
+                               ["x", "p", "lam_f", "lam_g"], ["hess_gamma_x_x"])
+            opts |= {"ipopt.hessian_approximation": "exact", "hess_lag": zero}
+        else:
+            opts["ipopt.hessian_approximation"] = "limited-memory"
         opts.update(self.ipopt)
         solver = ca.nlpsol("periodic_collocation", "ipopt", nlp, opts)
         built = (solver, avg_fun, (nx, nz, N, d))
