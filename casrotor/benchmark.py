@@ -63,13 +63,13 @@ from pathlib import Path
 
 STRUCTURES = ("rigid-flap-lag", "flap-lag", "flap-lag-torsion", "modified-flap-lag-torsion")
 AEROS = ("linear", "quasisteady", "dynamic-stall")
-METHODS = ("collocation", "shooting", "scipy")
+METHODS = ("collocation", "collocation-jit", "shooting", "scipy")
 QUICK_STRUCTURES = ("rigid-flap-lag", "flap-lag-torsion")
 QUICK_AEROS = ("linear",)
 POINT = {"mu": 0.3, "alpha_s_deg": 16.0, "theta0_deg": 3.0}
 FIELDS = ["structure", "aero", "n_x", "method", "model_s", "cold_s", "cold_cpu_s", "cold_iter",
-          "warm_s", "warm_cpu_s", "warm_iter", "step_s", "step_iter", "peak_rss_mb", "import_rss_mb",
-          "lag_damping_per_s", "lag_frequency_per_rev", "thrust_coefficient", "error"]
+          "warm_s", "warm_cpu_s", "warm_iter", "step_s", "step_cpu_s", "step_iter", "compile_s", "peak_rss_mb",
+          "import_rss_mb", "lag_damping_per_s", "lag_frequency_per_rev", "thrust_coefficient", "error"]
 CSV_FIELDS = FIELDS + ["col_sho_diff", "scipy_ratio"]
 
 # Run by the worker subprocess: load this very file by path, not ``casrotor.benchmark`` by
@@ -167,7 +167,14 @@ def _casrotor_case(out, spec, rotor, op, op2):
     from casrotor.stability import stability_point
 
     if spec["method"] == "collocation":
-        method = Collocation()
+        method = Collocation(jit=False)
+    elif spec["method"] == "collocation-jit":
+        # compiled point functions: the compile (or the load of the cached library) is timed
+        # on its own, "cold" is the first solve after it, as for a model built earlier
+        method = Collocation(jit=True)
+        from casrotor.stability import blade_model, periodic_problem
+        problem = periodic_problem(blade_model(rotor, spec["structure"], spec["aero"]), op)
+        _, out["compile_s"], _ = _timed(lambda: method._point_functions(problem))
     else:
         method = Shooting(tol=1e-9) if spec["aero"] == "dynamic-stall" else Shooting()
         out["method"] = "shooting*" if spec["aero"] == "dynamic-stall" else "shooting"
@@ -176,7 +183,7 @@ def _casrotor_case(out, spec, rotor, op, op2):
         return stability_point(rotor, o, spec["structure"], spec["aero"], method=method, guess=guess)
     cold, out["cold_s"], out["cold_cpu_s"] = _timed(lambda: point(op))
     warm, out["warm_s"], out["warm_cpu_s"] = _timed(lambda: point(op, cold.orbit))
-    step, out["step_s"], _ = _timed(lambda: point(op2, cold.orbit))
+    step, out["step_s"], out["step_cpu_s"] = _timed(lambda: point(op2, cold.orbit))
     out |= {"cold_iter": cold.orbit.stats.get("iterations"), "warm_iter": warm.orbit.stats.get("iterations"),
             "step_iter": step.orbit.stats.get("iterations"),
             "lag_damping_per_s": cold.lag_mode.damping_per_s,
@@ -264,11 +271,13 @@ def run_case(spec: dict, timeout: float, blas_threads: str = "1") -> dict:
 def compare_group(group: list) -> None:
     """Add |col-sho| and the SciPy ratio to the rows of one (structure, aero) model, in place."""
     by = {r["method"].rstrip("*"): r for r in group if not r.get("error")}
-    if "collocation" in by and "shooting" in by:
-        d = abs(by["collocation"]["lag_damping_per_s"] - by["shooting"]["lag_damping_per_s"])
-        by["collocation"]["col_sho_diff"] = by["shooting"]["col_sho_diff"] = d
+    collocations = [m for m in ("collocation", "collocation-jit") if m in by]
+    if "shooting" in by:
+        for m in collocations:
+            d = abs(by[m]["lag_damping_per_s"] - by["shooting"]["lag_damping_per_s"])
+            by[m]["col_sho_diff"] = by["shooting"]["col_sho_diff"] = d
     if "scipy" in by:
-        for m in ("collocation", "shooting"):
+        for m in (*collocations, "shooting"):
             if m in by:
                 by[m]["scipy_ratio"] = by["scipy"]["cold_s"] / by[m]["cold_s"]
         ref = by.get("collocation") or by.get("shooting")
@@ -288,20 +297,20 @@ def _fmt(v, spec):
 def print_table(rows, stream=None):
     """The fixed-width results table (one line per (model, method))."""
     stream = stream or sys.stdout
-    hdr = (f"{'structure':<26} {'aero':<13} {'n_x':>3} {'method':<11} {'cold s':>8} {'cpu':>7} {'it':>3} "
-           f"{'warm s':>7} {'cpu':>6} {'it':>3} {'step s':>7} {'it':>3} {'RSS MB':>7} {'lag 1/s':>13} "
+    hdr = (f"{'structure':<26} {'aero':<13} {'n_x':>3} {'method':<15} {'cold s':>8} {'cpu':>7} {'it':>3} "
+           f"{'warm s':>7} {'cpu':>6} {'it':>3} {'step s':>7} {'cpu':>6} {'it':>3} {'RSS MB':>7} {'lag 1/s':>13} "
            f"{'|col-sho|':>9} {'/scipy':>7}")
     print(hdr, file=stream)
     print("-" * len(hdr), file=stream)
     for r in rows:
         if r.get("error"):
-            print(f"{r['structure']:<26} {r['aero']:<13} {_fmt(r.get('n_x'), '>3')} {r['method']:<11} "
+            print(f"{r['structure']:<26} {r['aero']:<13} {_fmt(r.get('n_x'), '>3')} {r['method']:<15} "
                   f"ERROR {r['error']}", file=stream)
             continue
-        print(f"{r['structure']:<26} {r['aero']:<13} {r['n_x']:>3} {r['method']:<11} "
+        print(f"{r['structure']:<26} {r['aero']:<13} {r['n_x']:>3} {r['method']:<15} "
               f"{_fmt(r.get('cold_s'), '8.2f')} {_fmt(r.get('cold_cpu_s'), '7.2f')} {_fmt(r.get('cold_iter'), '>3')} "
               f"{_fmt(r.get('warm_s'), '7.3f')} {_fmt(r.get('warm_cpu_s'), '6.3f')} {_fmt(r.get('warm_iter'), '>3')} "
-              f"{_fmt(r.get('step_s'), '7.3f')} {_fmt(r.get('step_iter'), '>3')} {_fmt(r.get('peak_rss_mb'), '7.0f')} "
+              f"{_fmt(r.get('step_s'), '7.3f')} {_fmt(r.get('step_cpu_s'), '6.3f')} {_fmt(r.get('step_iter'), '>3')} {_fmt(r.get('peak_rss_mb'), '7.0f')} "
               f"{_fmt(r.get('lag_damping_per_s'), '13.9f')} {_fmt(r.get('col_sho_diff'), '9.1e')} "
               f"{_fmt(r.get('scipy_ratio'), '7.1f')}", file=stream)
 

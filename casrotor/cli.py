@@ -96,6 +96,16 @@ def _add_point_options(sp, *, sweep: bool):
     sp.add_argument("--segments", type=_bounded_int(500), default=8, help="shooting segments")
     sp.add_argument("--max-iter", type=_positive_int, default=200, help="IPOPT or Newton iteration limit")
     sp.add_argument("--elements", type=_bounded_int(100), default=5, help="spanwise aerodynamic elements")
+    add_jit_option(sp)
+
+
+def add_jit_option(parser) -> None:
+    """``--jit``: collocation evaluates the blade equations by compiled C (casrotor.periodic.
+    compiled); needs a C compiler; the first use of a model compiles (seconds to a minute
+    or two for the largest), later runs reuse the cached library."""
+    parser.add_argument("--jit", action="store_true",
+                        help="compile the blade equations with the C compiler (cached; faster solves, "
+                             "first use per model pays the compile)")
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -259,6 +269,9 @@ def cmd_sweep(args) -> int:
 def main(argv=None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
+    if getattr(args, "jit", False):
+        # through the environment, so that worker processes (figures, bench) inherit it too
+        os.environ["CASROTOR_JIT"] = "1"
     handler = {"stability": cmd_stability, "sweep": cmd_sweep}.get(args.command, getattr(args, "func", None))
     try:
         return int(handler(args) or 0)

@@ -57,6 +57,8 @@ def register(subparsers) -> None:
     p.add_argument("--no-mesh-check", action="store_true",
                    help="skip the half-mesh re-solve that gives accuracy_per_s")
     p.add_argument("--verbose", action="store_true", help="one progress line per solved point")
+    from .cli import add_jit_option
+    add_jit_option(p)
     p.add_argument("--resume", action="store_true",
                    help="reuse branches already finished in --out by an interrupted run with the same settings")
     p.add_argument("--from-csv", default=None, metavar="FILE",

@@ -20,6 +20,7 @@ factors (``transition_factors``).
 
 from __future__ import annotations
 
+import os
 import time
 from dataclasses import dataclass, field
 from functools import lru_cache
@@ -74,7 +75,7 @@ class Collocation:
     max_iter: int = 200
     ipopt: dict = field(default_factory=dict)
     name: str = "collocation"
-    jit: bool = False
+    jit: bool = field(default_factory=lambda: jit_default())
 
     def __post_init__(self):
         if self.intervals < 2:
@@ -258,6 +259,10 @@ class Collocation:
         nlp = {"x": w, "p": p, "f": 0, "g": g}
         opts = {"ipopt.tol": self.tol, "ipopt.constr_viol_tol": self.tol, "ipopt.max_iter": self.max_iter,
                 "ipopt.print_level": 0, "print_time": False, "ipopt.sb": "yes",
+                # no gradient-based scaling: it costs a Jacobian evaluation per solve (one in
+                # five of a warm step: largest model 1.30 -> 1.07 s CPU); the tests' cold starts
+                # (all models, hover to mu = 0.55) converge as before without it
+                "ipopt.nlp_scaling_method": "none",
                 "jac_g": JG, "calc_lam_p": False, "calc_lam_x": False, "no_nlp_grad": True}
         if w.numel() == g.numel():
             # A square system (no objective, as many equations as unknowns): with a nonsingular
@@ -384,6 +389,12 @@ class Collocation:
         brow, bcol = block.get_triplet()
         out[:, brow, bcol] = np.asarray(jnz).T
         return out
+
+
+def jit_default() -> bool:
+    """Default of ``Collocation.jit``: the environment variable CASROTOR_JIT (1/yes/true; the
+    CLI's ``--jit`` sets it, so worker processes inherit it)."""
+    return os.environ.get("CASROTOR_JIT", "").strip().lower() in ("1", "yes", "true")
 
 
 # Compiled solvers keyed by the problem's Functions and the discretisation; the Functions are
