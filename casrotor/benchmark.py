@@ -167,11 +167,11 @@ def _casrotor_case(out, spec, rotor, op, op2):
     from casrotor.stability import stability_point
 
     if spec["method"] == "collocation":
-        method = Collocation(jit=False)
+        method = Collocation(intervals=spec.get("intervals", 40), jit=False)
     elif spec["method"] == "collocation-jit":
         # compiled point functions: the compile (or the load of the cached library) is timed
         # on its own, "cold" is the first solve after it, as for a model built earlier
-        method = Collocation(jit=True)
+        method = Collocation(intervals=spec.get("intervals", 40), jit=True)
         from casrotor.stability import blade_model, periodic_problem
         problem = periodic_problem(blade_model(rotor, spec["structure"], spec["aero"]), op)
         _, out["compile_s"], _ = _timed(lambda: method._point_functions(problem))
@@ -415,6 +415,7 @@ def add_options(p: argparse.ArgumentParser) -> None:
     p.add_argument("--tree", default=None,
                    help="checkout whose casrotor the workers import (default: the running casrotor's); "
                         "may be an old checkout without casrotor/benchmark.py")
+    p.add_argument("--intervals", default=None, help="collocation intervals N (default: Collocation's, 40)")
     p.add_argument("--timeout", default="3600", help="per (model, method) subprocess [s] (default 3600)")
     p.add_argument("--blas-threads", default="1", help="OPENBLAS/OMP_NUM_THREADS of the workers, or 'default'")
 
@@ -477,7 +478,22 @@ def selection(args) -> dict:
     plot = None if args.no_plot else (args.plot or str(Path(args.csv).with_suffix(".png")))
     return {"structures": structures, "aeros": aeros, "methods": _words(args.methods, "--methods", METHODS),
             "scipy_aeros": scipy_aeros, "tree": _tree(args.tree), "timeout": _timeout(args.timeout),
-            "blas_threads": _blas_threads(args.blas_threads), "csv": args.csv, "plot": plot}
+            "blas_threads": _blas_threads(args.blas_threads), "csv": args.csv, "plot": plot,
+            "intervals": _intervals(args.intervals)}
+
+
+def _intervals(text):
+    """--intervals: collocation intervals N (an integer >= 2), or None for the default."""
+    from casrotor.errors import InputError
+    if text is None:
+        return None
+    try:
+        n = int(text)
+    except ValueError:
+        n = 0
+    if n < 2:
+        raise InputError(f"--intervals must be an integer >= 2, got {text!r}")
+    return n
 
 
 # ============================================================================ run
@@ -499,7 +515,10 @@ def _run_model(sel, structure, aero) -> list:
     for m in sel["methods"]:
         if m == "scipy" and aero not in sel["scipy_aeros"]:
             continue
-        r = run_case({"structure": structure, "aero": aero, "method": m, "tree": sel["tree"]},
+        spec = {"structure": structure, "aero": aero, "method": m, "tree": sel["tree"]}
+        if sel.get("intervals"):  # only when given: old trees' workers know no such key
+            spec["intervals"] = sel["intervals"]
+        r = run_case(spec,
                      sel["timeout"], sel["blas_threads"])
         group.append(r)
         print(f"  {structure} {aero} {m}: " + ("error " + r["error"] if r.get("error") else
