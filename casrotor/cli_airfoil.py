@@ -127,7 +127,7 @@ def plot_static(airfoil, linear, path, cl0=None):
     tab = airfoil.table
     for j, c in enumerate(("cl", "cd", "cm")):
         axes[0, j].plot(tab.alpha_deg, getattr(tab, c), "k+", ms=4, label="table")
-        axes[0, j].plot(a, getattr(airfoil, c).numeric(r), "b-", lw=1, label="C2 smoothing spline")
+        axes[0, j].plot(a, getattr(airfoil, c).numeric(r), "b-", lw=1, label="C4 smoothing spline")
         axes[0, j].set_ylabel(c)
     axes[0, 0].plot(a, d.linear_lift(r), "g:", lw=1, label="C_zl (linear extrapolation)")
     for j, (lab, v) in enumerate((("dCz", d.dcz(r)), ("dCd", d.dcd(r)), ("dCm", d.dcm(r)))):

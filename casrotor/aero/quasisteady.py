@@ -5,7 +5,7 @@ Deficits (seed, Fig. 4; docs/theory/aerodynamics.md), alpha in rad over the full
     C_zl(alpha) = (a/2) sin(2 alpha) + C_l0 cos(alpha)   extrapolated linear lift
     dCz = C_zl - C_l,s        dCd = C_d0 - C_d,s        dCm = C_m0 - C_m,s
 
-C_l,s, C_d,s, C_m,s are the smooth static fits (casrotor.aero.smooth), so the deficits are C2
+C_l,s, C_d,s, C_m,s are the smooth static fits (casrotor.aero.smooth), so the deficits are C4
 and correct in reverse flow. (a/2) sin 2 alpha is what refined linear theory gives in steady
 flow, a U_y cos(alpha)/U; C_l0 cos(alpha) is the camber lift, C_l0 = C_l,s(0) by default
 (zero for a symmetric section). It flips sign with cos(alpha) in reverse flow, because a
