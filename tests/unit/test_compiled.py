@@ -18,8 +18,20 @@ pytestmark = pytest.mark.skipif(shutil.which("cc") is None and shutil.which("gcc
                                 reason="no C compiler")
 
 
+@pytest.fixture(scope="module")
+def shared_cache(tmp_path_factory):
+    """One cache for the module, so the rigid blade's library is compiled once (seconds)."""
+    return tmp_path_factory.mktemp("jit_cache")
+
+
 @pytest.fixture
-def cache(tmp_path, monkeypatch):
+def cache(shared_cache, monkeypatch):
+    monkeypatch.setenv("CASROTOR_CACHE", str(shared_cache))
+    return shared_cache
+
+
+@pytest.fixture
+def empty_cache(tmp_path, monkeypatch):
     monkeypatch.setenv("CASROTOR_CACHE", str(tmp_path))
     return tmp_path
 
@@ -45,7 +57,7 @@ def test_compiled_function_matches_virtual_machine(cache):
             assert np.max(np.abs(np.asarray(a) - np.asarray(b))) < 1e-14
 
 
-def test_library_is_cached_and_reused(cache):
+def test_library_is_cached_and_reused(empty_cache):
     f = _function_with_spline()
     compile_function(f)
     libs = sorted(cache_dir().glob("*.so"))
@@ -55,13 +67,13 @@ def test_library_is_cached_and_reused(cache):
     assert sorted(cache_dir().glob("*.so")) == libs and libs[0].stat().st_mtime_ns == stamp
 
 
-def test_missing_compiler_is_a_clear_input_error(cache, monkeypatch):
+def test_missing_compiler_is_a_clear_input_error(empty_cache, monkeypatch):
     monkeypatch.setenv("CC", "no-such-compiler-xyz")
     with pytest.raises(InputError, match="no-such-compiler-xyz"):
         compile_function(_function_with_spline())
 
 
-def test_failing_compiler_is_a_clear_input_error(cache, monkeypatch):
+def test_failing_compiler_is_a_clear_input_error(empty_cache, monkeypatch):
     monkeypatch.setenv("CC", "false")  # exits 1, like a compiler that rejects the source
     with pytest.raises(InputError, match="failed"):
         compile_function(_function_with_spline())
@@ -77,3 +89,17 @@ def test_collocation_jit_gives_the_same_stability_point(cache):
     # IPOPT tolerance (1e-10), the damping far below any physical significance
     assert fast.lag_mode.damping_per_s == pytest.approx(plain.lag_mode.damping_per_s, abs=1e-9)
     assert fast.lag_mode.frequency_per_rev == pytest.approx(plain.lag_mode.frequency_per_rev, abs=1e-9)
+
+
+def test_cli_jit_flag_gives_the_same_json(cache, monkeypatch, capsys):
+    import json
+
+    from casrotor.cli import main
+    monkeypatch.setenv("CASROTOR_JIT", "0")  # restored after the test: main() sets it to 1
+    args = ["stability", "--mu", "0.2", "--theta0", "3", "--alpha-s", "16", "--json", "--tol", "0"]
+    assert main(args) == 0
+    plain = json.loads(capsys.readouterr().out)
+    assert main(args + ["--jit"]) == 0
+    fast = json.loads(capsys.readouterr().out)
+    assert fast["lag_damping_per_s"] == pytest.approx(plain["lag_damping_per_s"], abs=1e-9)
+    assert list(cache_dir().glob("*.so"))  # it did compile
