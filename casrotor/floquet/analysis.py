@@ -157,24 +157,52 @@ def _label(modes, n_structural: int):
     are structural: each takes the kind ("flap", "lag", "torsion") with the largest
     participation, numbered by frequency ("lag-1", "flap-2"). The rest are aerodynamic
     ("aero-N"). Ranking rather than a fixed threshold keeps this independent of how the
-    aerodynamic states are scaled."""
+    aerodynamic states are scaled.
+
+    A structural pair can lock onto a multiple of 1/2 per rev in forward flight: its two
+    complex multipliers meet on the real axis and split into two real ones of different
+    magnitude (the lag mode near mu = 0.5). Such a split pair is one degree of freedom: its
+    two halves share one slot, and within a kind, modes of equal frequency are numbered from
+    the least damped, so "lag-1" is the half that decides stability."""
     from dataclasses import replace
     order = sorted(range(len(modes)), key=lambda i: -modes[i].participation.get("structural", 1.0))
-    structural = set(order[:n_structural])
+    kinds_of = [_dominant_kind(m) for m in modes]
+    share = [m.participation.get("structural", 1.0) for m in modes]
+    structural, slots = set(), 0
+    for i in order:
+        # the other half of a split pair already chosen: the two eigenvectors span the same
+        # structural subspace, so their structural shares are alike (factor 2 allowed)
+        partner = any(_split_partners(modes[i], modes[j]) and kinds_of[i] == kinds_of[j]
+                      and share[i] >= 0.5 * share[j] for j in structural)
+        if partner:
+            structural.add(i)
+        elif slots < n_structural:
+            structural.add(i)
+            slots += 1
     out = [None] * len(modes)
     groups: dict = {}
     for idx, m in enumerate(modes):
-        kinds = {k: v for k, v in m.participation.items() if k != "structural"}
-        kind = max(kinds, key=kinds.get) if kinds else "mode"
-        if idx not in structural:
-            kind = "aero"
+        kind = kinds_of[idx] if idx in structural else "aero"
         groups.setdefault(kind, []).append(idx)
     for kind, idxs in groups.items():
-        idxs.sort(key=lambda i: (modes[i].frequency_per_rev, -modes[i].damping_per_s))
+        idxs.sort(key=lambda i: (round(modes[i].frequency_per_rev, 9), modes[i].damping_per_s))
         for rank, i in enumerate(idxs, start=1):
             out[i] = replace(modes[i], label=f"{kind}-{rank}")
     return sorted(out, key=lambda m: (m.label.split("-")[0] == "aero", m.label.split("-")[0],
                                       m.frequency_per_rev))
+
+
+def _dominant_kind(mode: FloquetMode) -> str:
+    kinds = {k: v for k, v in mode.participation.items() if k != "structural"}
+    return max(kinds, key=kinds.get) if kinds else "mode"
+
+
+def _split_partners(a: FloquetMode, b: FloquetMode) -> bool:
+    """Both multipliers real, of the same sign, at the same resolved frequency: the two halves
+    of a pair locked onto a multiple of 1/2 per rev."""
+    real = lambda m: abs(m.multiplier.imag) <= 1e-12 * max(abs(m.multiplier), 1e-300)  # noqa: E731
+    return (real(a) and real(b) and np.sign(a.multiplier.real) == np.sign(b.multiplier.real)
+            and abs(a.frequency_per_rev - b.frequency_per_rev) < 1e-9)
 
 
 def best_match(reference: FloquetMode, candidates) -> FloquetMode:
