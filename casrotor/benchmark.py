@@ -160,18 +160,29 @@ def _scipy_case(out, model, op):
     out |= {"lag_damping_per_s": lag.damping_per_s, "lag_frequency_per_rev": lag.frequency_per_rev}
 
 
+def _default_intervals(aero: str) -> int:
+    """The tree's default collocation mesh for ``aero`` (40 in trees older than the per-theory
+    defaults)."""
+    try:
+        from casrotor.choices import default_intervals
+    except ImportError:
+        return 40
+    return default_intervals(aero)
+
+
 def _casrotor_case(out, spec, rotor, op, op2):
     """Fill ``out`` with cold, warm and step timings of ``stability_point`` by spec's method."""
     from casrotor.periodic.collocation import Collocation
     from casrotor.periodic.shooting import Shooting
     from casrotor.stability import stability_point
 
+    intervals = spec.get("intervals") or _default_intervals(spec["aero"])
     if spec["method"] == "collocation":
-        method = Collocation(intervals=spec.get("intervals", 40), jit=False)
+        method = Collocation(intervals=intervals)  # no jit keyword: old trees lack it
     elif spec["method"] == "collocation-jit":
         # compiled point functions: the compile (or the load of the cached library) is timed
         # on its own, "cold" is the first solve after it, as for a model built earlier
-        method = Collocation(intervals=spec.get("intervals", 40), jit=True)
+        method = Collocation(intervals=intervals, jit=True)
         from casrotor.stability import blade_model, periodic_problem
         problem = periodic_problem(blade_model(rotor, spec["structure"], spec["aero"]), op)
         _, out["compile_s"], _ = _timed(lambda: method._point_functions(problem))
@@ -415,7 +426,8 @@ def add_options(p: argparse.ArgumentParser) -> None:
     p.add_argument("--tree", default=None,
                    help="checkout whose casrotor the workers import (default: the running casrotor's); "
                         "may be an old checkout without casrotor/benchmark.py")
-    p.add_argument("--intervals", default=None, help="collocation intervals N (default: Collocation's, 40)")
+    p.add_argument("--intervals", default=None,
+                   help="collocation intervals N (default: the theory's, 40 linear / 80 stall)")
     p.add_argument("--timeout", default="3600", help="per (model, method) subprocess [s] (default 3600)")
     p.add_argument("--blas-threads", default="1", help="OPENBLAS/OMP_NUM_THREADS of the workers, or 'default'")
 

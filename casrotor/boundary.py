@@ -23,6 +23,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from .choices import default_collocation
 from .errors import CasrotorError, ConvergenceError, InputError
 from .floquet.analysis import floquet_modes
 from .periodic.collocation import Collocation
@@ -125,7 +126,7 @@ def stability_boundary(rotor, op, param: str = "theta0", margin: float = 0.0, st
     """The value of ``param`` at which the damping of ``mode`` equals ``margin`` [1/s], by Newton
     from ``start`` (default: the value at ``op``), all other parameters as at ``op`` (and trim).
     tol: on the damping [1/s]. max_step: largest Newton step in the parameter's unit."""
-    method = Collocation() if method is None else method
+    method = default_collocation(aero) if method is None else method
     if not isinstance(method, Collocation):
         raise InputError("boundary: Newton uses the exact collocation sensitivities; choose the collocation method")
     setup = point_setup(rotor, op, (param,), structure, aero, trim, mesh, **structure_options)
@@ -152,7 +153,7 @@ def bisect_boundary(rotor, op, param: str, lo: float, hi: float, margin: float =
     """Bisection for the boundary on direct solves (the check of the Newton boundary): the
     damping minus margin must change sign between lo and hi. Returns value, bracket, number
     of solves and wall time."""
-    method = Collocation() if method is None else method
+    method = default_collocation(aero) if method is None else method
     start = time.perf_counter()
     setup = point_setup(rotor, op, (param,), structure, aero, trim, mesh, **structure_options)
     guess = None
@@ -191,7 +192,7 @@ def boundary_curve(rotor, op, param: str, over: str, values, margin: float = 0.0
     """Boundary values of ``param`` along ``values`` of a second parameter ``over``, by
     continuation with a tangent predictor. Points that cannot be reached (no convergence after
     ``max_halvings`` step halvings) end the curve; the points found so far are returned."""
-    method = Collocation() if method is None else method
+    method = default_collocation(aero) if method is None else method
     if not isinstance(method, Collocation):
         raise InputError("boundary: Newton uses the exact collocation sensitivities; choose the collocation method")
     if over == param:
@@ -254,7 +255,7 @@ def boundary_branch(rotor, op, param: str, over: str, margin: float = 0.0, struc
     Predictor along the tangent of the damping contour sigma = margin (from the two exact
     derivatives), corrector by Newton on [sigma - margin, tangent . (y - y_pred)] = 0. bounds:
     {name: (lo, hi)} ends the branch when left."""
-    method = Collocation() if method is None else method
+    method = default_collocation(aero) if method is None else method
     if not isinstance(method, Collocation):
         raise InputError("boundary: Newton uses the exact collocation sensitivities; choose the collocation method")
     setup = point_setup(rotor, op, (param, over), structure, aero, trim, mesh, **structure_options)

@@ -90,10 +90,11 @@ def _add_point_options(sp, *, sweep: bool):
     sp.add_argument("--alpha-s", type=_finite, default=16.0 if sweep else 0.0, help="shaft tilt, positive aft [deg]")
     sp.add_argument("--coupling", type=_finite, default=0.0, help="flap-lag structural coupling ratio R in [0, 1]")
     sp.add_argument("--method", choices=("collocation", "shooting"), default="collocation")
-    sp.add_argument("--intervals", type=_bounded_int(2000), default=40, help="collocation intervals")
+    sp.add_argument("--intervals", type=_bounded_int(2000), default=None,
+                    help="collocation intervals (default 40 for linear, 80 for the stall theories)")
     sp.add_argument("--degree", type=_bounded_int(9), default=4, help="collocation degree")
     sp.add_argument("--scheme", choices=("legendre", "radau"), default="legendre")
-    sp.add_argument("--segments", type=_bounded_int(500), default=8, help="shooting segments")
+    sp.add_argument("--segments", type=_bounded_int(500), default=2, help="shooting segments (default 2, docs/method_study.md)")
     sp.add_argument("--max-iter", type=_positive_int, default=200, help="IPOPT or Newton iteration limit")
     sp.add_argument("--elements", type=_bounded_int(100), default=5, help="spanwise aerodynamic elements")
     add_jit_option(sp)
@@ -136,7 +137,7 @@ def _method(args):
     from .periodic.collocation import Collocation
     from .periodic.shooting import Shooting
     if args.method == "collocation":
-        return Collocation(intervals=args.intervals, degree=args.degree, scheme=args.scheme,
+        return Collocation(intervals=_intervals(args), degree=args.degree, scheme=args.scheme,
                            max_iter=args.max_iter)
     return Shooting(segments=args.segments, max_iter=args.max_iter)
 
@@ -144,7 +145,15 @@ def _method(args):
 def _other_method(args):
     from .periodic.collocation import Collocation
     from .periodic.shooting import Shooting
-    return Shooting(segments=args.segments) if args.method == "collocation" else Collocation(intervals=args.intervals, degree=args.degree)
+    if args.method == "collocation":
+        return Shooting(segments=args.segments)
+    return Collocation(intervals=_intervals(args), degree=args.degree)
+
+
+def _intervals(args) -> int:
+    """--intervals, or the default for the aero theory (choices.DEFAULT_INTERVALS)."""
+    from .choices import default_intervals
+    return args.intervals if args.intervals is not None else default_intervals(args.aero)
 
 
 def _operating_point(args, mu, theta0):

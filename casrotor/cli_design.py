@@ -15,6 +15,7 @@ import argparse
 import json
 import math
 
+from .choices import default_collocation
 from .cli import _add_point_options, _finite, _load, _method, _operating_point
 from .errors import InputError
 
@@ -133,7 +134,7 @@ def run_sensitivity(args) -> int:
     out = sens.as_dict()
     checks = {}
     if args.check:
-        coll = method if isinstance(method, Collocation) else Collocation()
+        coll = method if isinstance(method, Collocation) else default_collocation(args.aero)
         setup = point_setup(rotor, op, wrt, trim=trim, **_point_options(args))
         for name in wrt:
             i, f = setup.index(name), setup.factors.get(name, 1.0)

@@ -36,6 +36,7 @@ from dataclasses import asdict, dataclass, field, replace
 
 import numpy as np
 
+from .choices import default_intervals
 from .errors import ConvergenceError, InputError
 
 
@@ -93,7 +94,9 @@ class FigureSettings:
     """What to compute. ``analyses``: keys of ANALYSES; ``theories``: of THEORIES; collocation
     mesh ``intervals`` x ``degree``; ``mesh_check``: re-solve each converged point on a mesh of
     half the intervals and report |change of damping| per mode as ``accuracy_per_s`` (NaN when
-    off); ``rotor``: rotor file or shipped name (None: the nominal experimental rotor)."""
+    off); ``rotor``: rotor file or shipped name (None: the nominal experimental rotor).
+    ``intervals`` None: the default of each branch's theory (choices.DEFAULT_INTERVALS: 40
+    linear, 80 quasisteady and dynamic stall)."""
 
     mus: tuple = _mu_grid(0.55, 0.05)
     collectives_deg: tuple = (0.0, 3.0)
@@ -101,7 +104,7 @@ class FigureSettings:
     coupling: float = 0.0
     analyses: tuple = tuple(a.key for a in ANALYSES)
     theories: tuple = THEORIES
-    intervals: int = 40
+    intervals: int | None = None
     degree: int = 4
     scheme: str = "legendre"
     max_iter: int = 200
@@ -131,7 +134,8 @@ class FigureSettings:
 
     @classmethod
     def full(cls, **changes) -> "FigureSettings":
-        """The seed's grid: mu = 0, 0.05, .., 0.55, all 30 branches, mesh 40 x 4 with mesh check."""
+        """The seed's grid: mu = 0, 0.05, .., 0.55, all 30 branches, the default mesh of each
+        theory (N x 4, N = 40 linear, 80 stall) with mesh check."""
         return replace(cls(), **changes)
 
     @classmethod
@@ -157,7 +161,7 @@ class FigureSettings:
             for theta0 in self.collectives_deg:
                 specs.append(BranchSpec(key, a.structure, a.G, aero, float(theta0),
                                         self.alpha_s_deg, self.coupling, tuple(self.mus),
-                                        self.intervals, self.degree, self.scheme,
+                                        self.intervals or default_intervals(aero), self.degree, self.scheme,
                                         self.max_iter, self.elements, self.mesh_check,
                                         self.rotor, self.verbose))
         return sorted(specs, key=lambda s: -s.cost_estimate())

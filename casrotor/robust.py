@@ -19,6 +19,7 @@ import math
 
 import numpy as np
 
+from .choices import default_collocation
 from .errors import ConvergenceError
 from .operating import OperatingPoint
 from .periodic.collocation import Collocation
@@ -37,7 +38,7 @@ def robust_point(rotor, op: OperatingPoint, structure="rigid-flap-lag", aero="li
                  guess=None, homotopy_steps: int = 5, log=None, **options):
     """stability_point with the fallback ladder above. ``log``: list receiving one line per
     strategy tried. Returns the StabilityResult; its accuracy dict names the strategy used."""
-    method = Collocation() if method is None else method
+    method = default_collocation(aero) if method is None else method
     tried = []
 
     def attempt(name, fn):

@@ -48,6 +48,7 @@ import scipy.linalg
 import scipy.sparse
 import scipy.sparse.linalg
 
+from .choices import default_collocation
 from .errors import ConvergenceError, InputError
 from .floquet.analysis import FloquetResult, floquet_modes
 from .periodic.collocation import Collocation, collocation_coefficients
@@ -835,7 +836,7 @@ def sensitivity_point(rotor, op, wrt=("mu", "theta0"), structure: str = "rigid-f
     _check_wrt(setup, wrt)
     for name, value in values.items():
         setup = replace(setup, problem=setup.with_value(name, float(value)))
-    method = Collocation() if method is None else method
+    method = default_collocation(aero) if method is None else method
     if setup.freed is not None:
         guess = setup.freed.extend_guess(guess)
     t0 = time.perf_counter()
@@ -843,7 +844,7 @@ def sensitivity_point(rotor, op, wrt=("mu", "theta0"), structure: str = "rigid-f
     solve_time = time.perf_counter() - t0
     if not orbit.converged:  # pragma: no cover - solve() raises unless told otherwise
         raise ConvergenceError("periodic orbit did not converge")
-    coll = method if isinstance(method, Collocation) else Collocation()
+    coll = method if isinstance(method, Collocation) else default_collocation(aero)
     idx = [setup.index(n) for n in wrt]
     scale = [1.0 / setup.factors.get(n, 1.0) for n in wrt]
     sens = periodic_sensitivity(setup.problem, orbit, coll, parameters=idx, names=setup.names, scale=scale,

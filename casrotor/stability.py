@@ -13,6 +13,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from .choices import default_collocation
 from .choices import make_structure, make_theory
 from .errors import ConvergenceError
 from .floquet.analysis import FloquetResult, floquet_modes
@@ -110,7 +111,7 @@ def stability_point(rotor: Rotor, op: OperatingPoint, structure: str = "rigid-fl
     ``tol`` [1/s]: if given, refine the discretisation until the a-posteriori damping error
     estimate is below it (casrotor.accuracy); the result's accuracy dict says whether it was
     met (``certified``)."""
-    method = Collocation() if method is None else method
+    method = default_collocation(aero) if method is None else method
     if tol is not None:
         from .accuracy import certify
         return certify(lambda m, g: stability_point(rotor, op, structure, aero, m, g if g is not None else guess,

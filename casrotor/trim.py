@@ -27,6 +27,7 @@ from dataclasses import dataclass, field, replace
 import casadi as ca
 import numpy as np
 
+from .choices import default_collocation
 from .errors import ConvergenceError, InputError
 from .model import BladeModel, SpanwiseMesh
 from .operating import OperatingPoint
@@ -194,7 +195,7 @@ def trim_point(rotor, op: OperatingPoint, trim: Trim = Trim(), structure: str = 
     """Solve the trimmed periodic orbit and its Floquet stability. ``op`` gives mu, alpha_s,
     coupling, G and the starting (or, untrimmed, the fixed) controls. ``guess``: a previous
     orbit (trimmed or not) or None. Raises ConvergenceError if the solve does not converge."""
-    method = Collocation() if method is None else method
+    method = default_collocation(aero) if method is None else method
     start = time.perf_counter()
     model = blade_model(rotor, structure, aero, mesh, **structure_options)
     tp = trim_problem(model, op, trim)

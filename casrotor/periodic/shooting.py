@@ -44,15 +44,19 @@ class Shooting:
     the CVODES method, "adams" (functional iteration) or "bdf" (Newton iteration). The default
     tolerances are 1e-12: with Adams at 1e-11 the rigid lag damping was 1.2e-9 1/s off a 1e-13
     reference, at 1e-12 2e-11 1/s (the former BDF default at 1e-11: 5e-10 1/s), for ~30% more
-    steps."""
+    steps. Two segments (with 16 dense samples and 16 Floquet factors each, 32 per period as
+    with the former 8 x 4): the segment count does not change the accuracy, only the Newton
+    work, and K = 1 or 2 was 1.0-4.6x cheaper than K = 8 at every point of the method study
+    (docs/method_study.md); 2 rather than 1 as a hedge for strongly unstable orbits, where one
+    long segment amplifies Newton's errors."""
 
-    segments: int = 8
+    segments: int = 2
     abstol: float = 1e-12
     reltol: float = 1e-12
     tol: float = 1e-10
     max_iter: int = 40
-    samples: int = 4
-    floquet_substeps: int = 4
+    samples: int = 16
+    floquet_substeps: int = 16
     name: str = "shooting"
     multistep: str = "adams"
 
