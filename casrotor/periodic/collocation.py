@@ -263,6 +263,10 @@ class Collocation:
                 # five of a warm step: largest model 1.30 -> 1.07 s CPU); the tests' cold starts
                 # (all models, hover to mu = 0.55) converge as before without it
                 "ipopt.nlp_scaling_method": "none",
+                # METIS fill-reducing ordering: MUMPS's automatic choice picked a poor one for
+                # the elastic blade with 3 and 4 modes per motion (step 15.2 -> 3.5 s CPU with
+                # METIS) and METIS is as fast elsewhere (docs/performance_scaling.md)
+                "ipopt.mumps_pivot_order": 5,
                 "jac_g": JG, "calc_lam_p": False, "calc_lam_x": False, "no_nlp_grad": True}
         if w.numel() == g.numel():
             # A square system (no objective, as many equations as unknowns): with a nonsingular
