@@ -54,13 +54,26 @@ def continuation(rotor, base: OperatingPoint, parameter: str, values, *, structu
     """Solve the branch ``parameter`` = each of ``values`` (in order) from ``base``.
 
     guess, last_value: a converged orbit to start from and the parameter value it belongs to
-    (resuming a branch). on_point(BranchPoint): called after every point, e.g. to save it."""
+    (resuming a branch). on_point(BranchPoint): called after every point, e.g. to save it.
+
+    From the third point on, each solve starts from the secant predictor through the last two
+    converged orbits (casrotor.periodic.orbit.extrapolate), whose error is second order in the
+    step; if that start fails, the plain previous orbit is used, with step halving."""
     points = []
+    older = None  # (value, orbit) of the converged point before ``guess``
     for value in values:
         result, message = None, ""
+        predicted = _predictor(older, last_value, guess, value)
         try:
-            result = _solve_with_halving(rotor, base, parameter, last_value, value, guess, structure,
-                                         aero, method, max_halvings, model_options)
+            if predicted is not None:
+                try:
+                    result = stability_point(rotor, base.with_(**{parameter: value}), structure, aero,
+                                             method, predicted, **model_options)
+                except ConvergenceError:
+                    result = None
+            if result is None:
+                result = _solve_with_halving(rotor, base, parameter, last_value, value, guess, structure,
+                                             aero, method, max_halvings, model_options)
         except ConvergenceError as exc:
             message = str(exc)
         tracking = "ok"
@@ -68,6 +81,7 @@ def continuation(rotor, base: OperatingPoint, parameter: str, values, *, structu
             prev = next((p.result for p in reversed(points) if p.result is not None), None)
             if prev is not None:
                 tracking = _track(prev, result, jump_per_rev)
+            older = (last_value, guess) if guess is not None and last_value is not None else None
             guess, last_value = result.orbit, value
         points.append(BranchPoint(value, result, message, tracking))
         if on_point is not None:
@@ -75,6 +89,22 @@ def continuation(rotor, base: OperatingPoint, parameter: str, values, *, structu
         if progress is not None:
             progress(1)
     return Branch(parameter, base, structure, aero, tuple(points))
+
+
+def _predictor(older, last_value, guess, value):
+    """Secant start for ``value`` from (older value, orbit) and (last_value, guess), or None
+    when there is no such pair, the mesh differs, or the step is more than twice the last one
+    (the line would be extrapolated too far to help)."""
+    from .periodic.orbit import PeriodicOrbit, extrapolate
+    if older is None or last_value is None or not isinstance(guess, PeriodicOrbit):
+        return None
+    previous_step = last_value - older[0]
+    if previous_step == 0 or not isinstance(older[1], PeriodicOrbit):
+        return None
+    ratio = (value - last_value) / previous_step
+    if not 0 < ratio <= 2:
+        return None
+    return extrapolate(older[1], guess, ratio)
 
 
 def _track(prev, result, jump_per_rev: float) -> str:

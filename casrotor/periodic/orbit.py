@@ -53,3 +53,30 @@ class PeriodicOrbit:
         td = np.append(td, self.period)
         xd = np.vstack([xd, xd[:1]])
         return CubicSpline(td, xd, axis=0, bc_type="periodic")(t)
+
+
+def extrapolate(older: PeriodicOrbit, newer: PeriodicOrbit, ratio: float) -> PeriodicOrbit | None:
+    """Secant predictor newer + ratio (newer - older), the start of a continuation step: with
+    ratio = (next value - newer's value) / (newer's value - older's value) its error is of
+    second order in the step instead of first. Only between orbits of the same discretisation
+    (same mesh, so the arrays correspond point by point); None otherwise. The result is a
+    guess (converged False), not a solution."""
+    same = (older.method == newer.method and older.period == newer.period
+            and np.shape(older.x_nodes) == np.shape(newer.x_nodes)
+            and np.shape(older.x_dense) == np.shape(newer.x_dense)
+            and np.shape(older.z) == np.shape(newer.z)
+            and np.allclose(older.t_dense, newer.t_dense, rtol=0.0, atol=1e-12 * newer.period))
+    if not same or not np.isfinite(ratio):
+        return None
+    line = lambda a, b: np.asarray(b) + ratio * (np.asarray(b) - np.asarray(a))  # noqa: E731
+    stats = {"predicted": True}
+    xa, xb = older.stats.get("collocation_states"), newer.stats.get("collocation_states")
+    if xa is not None and xb is not None:
+        if np.shape(xa) != np.shape(xb):
+            return None
+        stats["collocation_states"] = line(xa, xb)
+    return PeriodicOrbit(t_nodes=newer.t_nodes, x_nodes=line(older.x_nodes, newer.x_nodes),
+                         t_dense=newer.t_dense, x_dense=line(older.x_dense, newer.x_dense),
+                         z=line(older.z, newer.z), averages=line(older.averages, newer.averages),
+                         p=newer.p, period=newer.period, method=newer.method, converged=False,
+                         stats=stats)
