@@ -275,9 +275,23 @@ def cmd_sweep(args) -> int:
     return 0
 
 
+def _stop_on_sigterm() -> None:
+    """Treat SIGTERM like Ctrl-C, so that worker processes are stopped and the one-line
+    "interrupted" exit happens (the default action would kill this process and orphan them)."""
+    import signal
+    import threading
+    if threading.current_thread() is not threading.main_thread():
+        return
+
+    def interrupt(signum, frame):
+        raise KeyboardInterrupt
+    signal.signal(signal.SIGTERM, interrupt)
+
+
 def main(argv=None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
+    _stop_on_sigterm()
     if getattr(args, "jit", False):
         # through the environment, so that worker processes (figures, bench) inherit it too
         os.environ["CASROTOR_JIT"] = "1"

@@ -34,6 +34,14 @@ KINDS = ("serial", "processes", "dask")
 _SOLVE_LOCK = threading.Lock()
 
 
+def _terminate_workers(pool) -> None:
+    """Terminate a ProcessPoolExecutor's worker processes (Python 3.11 has no public call for
+    it; 3.14's terminate_workers does the same) and shut the pool down without waiting."""
+    for proc in list((getattr(pool, "_processes", None) or {}).values()):
+        proc.terminate()
+    pool.shutdown(wait=False, cancel_futures=True)
+
+
 def run_exclusive(fn, task):
     """Call ``fn(task)`` holding the process-wide solve lock (one solve per process at a time)."""
     with _SOLVE_LOCK:
@@ -95,8 +103,12 @@ class ProcessExecutor:
                     if on_result is not None:
                         on_result(i, out[i])
             except BaseException:
+                # interrupted (Ctrl-C, SIGTERM via the CLI) or a callback failed: stop the
+                # workers now instead of letting the pool's exit wait for running branches
+                # (minutes for dynamic stall); finished branches are already on disk.
                 for fut in futures:
                     fut.cancel()
+                _terminate_workers(pool)
                 raise
         return out
 

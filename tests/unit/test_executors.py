@@ -91,3 +91,22 @@ def test_unreachable_scheduler_is_a_clear_input_error():
     pytest.importorskip("distributed", reason="optional extra 'distributed' not installed")
     with pytest.raises(InputError, match="cannot connect"):
         DaskExecutor("tcp://127.0.0.1:9", timeout=1.0)
+
+
+def test_interrupted_process_run_stops_its_workers_at_once():
+    """A failure while branches run (here: the result callback raises after the first,
+    short task) terminates the pool instead of waiting for the 60 s task."""
+    import time
+
+    calls = []
+
+    def on_result(i, value):
+        calls.append(i)
+        raise RuntimeError("stop")
+
+    start = time.perf_counter()
+    with pytest.raises(RuntimeError, match="stop"):
+        ProcessExecutor(2).run(time.sleep, [0.05, 60.0], on_result=on_result)
+    # spawning two interpreters takes a few seconds here; waiting would take 60
+    assert time.perf_counter() - start < 30.0
+    assert calls == [0]
