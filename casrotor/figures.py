@@ -367,7 +367,7 @@ class Curve:
     frequency: np.ndarray
     accuracy: np.ndarray = field(default=None)
     tracking: tuple = field(default=None)  # casrotor.sweep's mode-tracking verdict per point
-    partner: np.ndarray = field(default=None)  # the other half of a split lag pair, else NaN
+    partner: np.ndarray = field(default=None)  # the other (more damped) half of a split lag pair, else NaN
 
     @property
     def n_failed(self) -> int:
@@ -418,7 +418,8 @@ def curves_from_rows(rows) -> dict:
 def _split_partner(lag_modes, frequency) -> float:
     """Damping of the other half of a split lag pair: another lag-kind mode at the same
     frequency as lag-1 (two real multipliers, frequency locked at a multiple of 1/2 rev), or
-    NaN. The labelling calls the more damped one lag-1; the other is the less stable."""
+    NaN. The labelling calls the less damped one lag-1 (casrotor.floquet.analysis._label), so
+    lag-1 is the half that decides stability and this is the more damped other half."""
     if not math.isfinite(frequency):
         return math.nan
     others = [d for lab, d, f in lag_modes if lab != "lag-1" and abs(f - frequency) < 1e-6]
@@ -463,7 +464,7 @@ def _draw(ax, curve: Curve, color, linestyle, label):
     if np.any(flagged):  # lag-mode tracking flagged (mode switch, frequency jump): open marker
         ax.plot(curve.mu[flagged], y[flagged], "o", mfc="white", mec=color, ms=6, zorder=4)
     split = np.isfinite(curve.partner) if curve.partner is not None else np.zeros(len(y), bool)
-    if np.any(split):  # the less stable half of a split lag pair: open triangle, no line
+    if np.any(split):  # the more damped half of a split lag pair: open triangle, no line
         ax.plot(curve.mu[split], curve.partner[split], "v", mfc="white", mec=color, ms=6, zorder=4)
     bad = ~np.isfinite(y)
     if np.any(bad):  # unconverged: a gap in the curve and a cross on the axis, never a number
@@ -501,7 +502,7 @@ def _empty(ax):
 
 
 FIGURE_NOTE = ("x on the axis: gap (unconverged, or no mode labelled lag-1); open circle: lag-mode "
-               "tracking flagged; open triangle: the less stable half of a split lag pair")
+               "tracking flagged; open triangle: the more damped half of a split lag pair")
 
 
 def plot_seed_figures(curves: dict, out_dir, settings: FigureSettings, measured=None,
@@ -1350,7 +1351,7 @@ def evaluate_statements(curves: dict) -> list:
                          + ", ".join(f"{m:g} ({p:+.2f})" for m, p in zip(c.mu, c.partner) if math.isfinite(p))
                          for c in q.used if c.partner is not None and np.any(np.isfinite(c.partner))})
         if splits and verdict in ("agrees", "differs"):
-            evidence += "; excluded, split lag pair (less stable half): " + "; ".join(splits)
+            evidence += "; excluded, split lag pair (more damped half): " + "; ".join(splits)
         rows.append({"figure": fig, "statement": text, "verdict": verdict, "evidence": evidence,
                      "max_mesh_change_per_s": max(acc) if acc else math.nan})
     return rows
