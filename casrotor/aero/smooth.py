@@ -15,9 +15,9 @@ knot the first discontinuous derivative of the spline becomes a discontinuity of
 the blade's right-hand side. That, not the collocation degree, bounds how fast collocation
 converges. With cubic splines (C2, the third derivative jumps) the rigid-blade quasisteady
 lag damping converged at about third order (error 1.6e-4 1/s at N = 40, 1.6e-5 at N = 80,
-against shooting); with quintic ones (C4) at fifth to seventh order (2.6e-5 at N = 40, 2.4e-7
-at N = 80), and CVODES needs fewer steps (docs/performance.md, "Smoothness of the static
-fits").
+against shooting); with quintic ones (C4) the errors are 2.6e-5 and 2.4e-7, and on dynamic
+stall the observed orders are 4-8 (docs/validation.md); CVODES needs fewer steps too
+(docs/performance.md, "What changed in this round").
 
 CasADi: the spline is a ``ca.bspline`` MX node wrapped in a Function with ``never_inline``;
 called with SX it becomes an SX call node, so it can sit in SX graphs (section theories), be
