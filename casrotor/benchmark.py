@@ -564,8 +564,11 @@ def run(args) -> int:
         print(f"plot: {sel['plot']}")
     failed = sum(1 for r in rows if r.get("error"))
     if failed:
-        print(f"casrotor: warning: {failed} case(s) failed (ERROR rows; 'error' column of the CSV)",
+        # the table, CSV and plot are still written, but the run is not clean: exit 3, the
+        # CLI's code for "did not converge", so that scripts and CI notice
+        print(f"casrotor: error: {failed} case(s) failed (ERROR rows; 'error' column of the CSV)",
               file=sys.stderr)
+        return 3
     return 0
 
 

@@ -95,3 +95,15 @@ def test_script_wrapper_uses_the_same_checks(tmp_path):
     res = subprocess.run([sys.executable, str(ROOT / "scripts" / "benchmark.py"), "--aeros", "vortex",
                           "--csv", str(tmp_path / "b.csv")], capture_output=True, text=True, timeout=120)
     assert res.returncode == 2 and "'vortex'" in res.stderr
+
+
+def test_a_failed_case_still_writes_the_csv_and_exits_3(tmp_path, capsys):
+    """A case that cannot finish (here: a 10 ms time limit) is an ERROR row and a non-zero
+    exit, never a clean-looking run."""
+    from casrotor.cli import main
+    out = tmp_path / "b.csv"
+    code = main(["bench", "--structures", "rigid-flap-lag", "--aeros", "linear", "--methods", "collocation",
+                 "--timeout", "0.01", "--csv", str(out), "--no-plot"])
+    err = capsys.readouterr().err
+    assert code == 3 and "1 case(s) failed" in err
+    assert "timeout" in out.read_text()
