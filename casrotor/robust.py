@@ -27,11 +27,12 @@ from .periodic.shooting import Shooting
 from .stability import stability_point
 
 
-def _other(method):
-    """The other periodic method, with the same iteration budget."""
+def _other(method, aero: str):
+    """The other periodic method, with the same iteration budget (collocation on the default
+    mesh of theory ``aero``)."""
     if isinstance(method, Collocation):
         return Shooting(max_iter=method.max_iter)
-    return Collocation(max_iter=method.max_iter)
+    return default_collocation(aero, max_iter=method.max_iter)
 
 
 def robust_point(rotor, op: OperatingPoint, structure="rigid-flap-lag", aero="linear", method=None,
@@ -67,8 +68,8 @@ def robust_point(rotor, op: OperatingPoint, structure="rigid-flap-lag", aero="li
         ("direct", lambda: stability_point(rotor, op, structure, aero, method, guess, **options)),
         (f"continuation in mu from 0 ({homotopy_steps} steps)", march("mu", 0.0, op.mu)),
         (f"continuation in theta0 from 0 ({homotopy_steps} steps)", march("theta0", 0.0, op.theta0)),
-        (f"other method ({_other(method).name})",
-         lambda: stability_point(rotor, op, structure, aero, _other(method), None, **options)),
+        (f"other method ({_other(method, aero).name})",
+         lambda: stability_point(rotor, op, structure, aero, _other(method, aero), None, **options)),
     ]
     for name, fn in ladder:
         res = attempt(name, fn)
