@@ -1189,16 +1189,23 @@ def _check_10c_low(q):
     return _verdict(ok, "net change over mu 0..0.25: " + ", ".join(out) + " 1/s")
 
 
-def _check_c1(q):
+def _largest_difference(q, first: str, second: str):
+    """Largest |second - first| [1/s] over all theories and both collectives, mu 0..0.55, and
+    where it occurs; ("", 0) when no pair of curves was computed."""
     worst, where = 0.0, ""
     for a in THEORIES:
         for th in (0.0, 3.0):
             try:
-                _, d = q.diff(q.c("flt-G0", a, th), q.c("flt-G1", a, th), 0.0, 0.55)
+                _, d = q.diff(q.c(first, a, th), q.c(second, a, th), 0.0, 0.55)
             except _NotComputed:
                 continue
             if np.max(abs(d)) > worst:
                 worst, where = float(np.max(abs(d))), f"{a}, theta0 = {th:g}"
+    return worst, where
+
+
+def _check_c1(q):
+    worst, where = _largest_difference(q, "flt-G0", "flt-G1")
     if not where:
         raise _NotComputed("no G0/G1 pair computed")
     return _verdict(worst > SIGNIFICANT, f"max |G1 - G0| {worst:.3f} 1/s ({where})")
@@ -1222,15 +1229,7 @@ def _check_c2(q):
 
 
 def _check_c3(q):
-    worst, where = 0.0, ""
-    for a in THEORIES:
-        for th in (0.0, 3.0):
-            try:
-                _, d = q.diff(q.c("flap-lag", a, th), q.c("flt-G0", a, th), 0.0, 0.55)
-            except _NotComputed:
-                continue
-            if np.max(abs(d)) > worst:
-                worst, where = float(np.max(abs(d))), f"{a}, theta0 = {th:g}"
+    worst, where = _largest_difference(q, "flap-lag", "flt-G0")
     if not where:
         raise _NotComputed("flap-lag / flap-lag-torsion G = 0 not computed")
     return _verdict(worst > SIGNIFICANT, f"max |FLT(G=0) - flap-lag| {worst:.3f} 1/s ({where})")
