@@ -272,8 +272,9 @@ class Collocation:
             # A square system (no objective, as many equations as unknowns): with a nonsingular
             # Jacobian the step solves J dw = -g whatever the Hessian block of the KKT matrix
             # is, so give IPOPT an exact, structurally empty Hessian. A limited-memory one
-            # costs ~2 x 6 extra back-solves per iteration in IPOPT's low-rank augmented
-            # solver (largest model: 0.5 s of a 1.1 s step; docs/performance.md).
+            # costs extra back-solves per iteration in IPOPT's low-rank augmented solver
+            # (rigid blade step with jit: 17.4 -> 11.9 ms CPU; no measurable change on the
+            # largest model, where the factorisation dominates; docs/performance.md).
             lam_g = ca.MX.sym("lam_g", g.numel())
             zero = ca.Function("zero_hessian", [w, p, ca.MX.sym("lam_f"), lam_g],
                                [ca.MX(w.numel(), w.numel())],
