@@ -83,13 +83,13 @@ _BOOT = ("import importlib.util, sys\n"
 
 
 # ============================================================================ worker
-def _rss_mb() -> float:
+def peak_rss_mb() -> float:
     """Peak resident memory of this process [MB] (Linux: ru_maxrss is in kB)."""
     import resource
     return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
 
 
-def _timed(fn):
+def timed(fn):
     """(fn(), wall seconds, CPU seconds of this process)."""
     w, c = time.perf_counter(), time.process_time()
     out = fn()
@@ -153,9 +153,9 @@ def _scipy_point(model, op, guess=None):
 
 def _scipy_case(out, model, op):
     """Fill ``out`` with the SciPy baseline's cold and warm timings (no step)."""
-    (lag, st, v), out["cold_s"], out["cold_cpu_s"] = _timed(lambda: _scipy_point(model, op))
+    (lag, st, v), out["cold_s"], out["cold_cpu_s"] = timed(lambda: _scipy_point(model, op))
     out["cold_iter"] = st["iterations"]
-    (_, st2, _), out["warm_s"], out["warm_cpu_s"] = _timed(lambda: _scipy_point(model, op, v))
+    (_, st2, _), out["warm_s"], out["warm_cpu_s"] = timed(lambda: _scipy_point(model, op, v))
     out["warm_iter"] = st2["iterations"]
     out |= {"lag_damping_per_s": lag.damping_per_s, "lag_frequency_per_rev": lag.frequency_per_rev}
 
@@ -185,16 +185,16 @@ def _casrotor_case(out, spec, rotor, op, op2):
         method = Collocation(intervals=intervals, jit=True)
         from casrotor.stability import blade_model, periodic_problem
         problem = periodic_problem(blade_model(rotor, spec["structure"], spec["aero"]), op)
-        _, out["compile_s"], _ = _timed(lambda: method._point_functions(problem))
+        _, out["compile_s"], _ = timed(lambda: method._point_functions(problem))
     else:
         method = Shooting(tol=1e-9) if spec["aero"] == "dynamic-stall" else Shooting()
         out["method"] = "shooting*" if spec["aero"] == "dynamic-stall" else "shooting"
 
     def point(o, guess=None):
         return stability_point(rotor, o, spec["structure"], spec["aero"], method=method, guess=guess)
-    cold, out["cold_s"], out["cold_cpu_s"] = _timed(lambda: point(op))
-    warm, out["warm_s"], out["warm_cpu_s"] = _timed(lambda: point(op, cold.orbit))
-    step, out["step_s"], out["step_cpu_s"] = _timed(lambda: point(op2, cold.orbit))
+    cold, out["cold_s"], out["cold_cpu_s"] = timed(lambda: point(op))
+    warm, out["warm_s"], out["warm_cpu_s"] = timed(lambda: point(op, cold.orbit))
+    step, out["step_s"], out["step_cpu_s"] = timed(lambda: point(op2, cold.orbit))
     out |= {"cold_iter": cold.orbit.stats.get("iterations"), "warm_iter": warm.orbit.stats.get("iterations"),
             "step_iter": step.orbit.stats.get("iterations"),
             "lag_damping_per_s": cold.lag_mode.damping_per_s,
@@ -224,17 +224,17 @@ def worker(spec: dict) -> dict:
     from casrotor.stability import blade_model
 
     out = {"structure": spec["structure"], "aero": spec["aero"], "method": spec["method"],
-           "import_rss_mb": round(_rss_mb(), 1), "casrotor_file": casrotor.__file__}
+           "import_rss_mb": round(peak_rss_mb(), 1), "casrotor_file": casrotor.__file__}
     rotor = load_rotor()
     op = OperatingPoint.from_degrees(**POINT)
     op2 = OperatingPoint.from_degrees(**(POINT | {"mu": POINT["mu"] + 0.01}))
-    model, out["model_s"], _ = _timed(lambda: blade_model(rotor, spec["structure"], spec["aero"]))
+    model, out["model_s"], _ = timed(lambda: blade_model(rotor, spec["structure"], spec["aero"]))
     out["n_x"] = model.n_x
     if spec["method"] == "scipy":
         _scipy_case(out, model, op)
     else:
         _casrotor_case(out, spec, rotor, op, op2)
-    out["peak_rss_mb"] = round(_rss_mb(), 1)
+    out["peak_rss_mb"] = round(peak_rss_mb(), 1)
     return out
 
 

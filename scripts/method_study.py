@@ -91,6 +91,8 @@ def configurations(case: str, quick: bool) -> list[dict]:
 
 
 # ============================================================================ worker
+# _rss_mb and _timed repeat casrotor.benchmark's peak_rss_mb and timed on purpose: the
+# workers run against --tree checkouts, which may predate casrotor/benchmark.py.
 def _rss_mb() -> float:
     import resource
     return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0

@@ -52,6 +52,10 @@ import sys
 import time
 from pathlib import Path
 
+# casrotor.benchmark imports only the standard library at module level, so import_rss_mb
+# below still measures the worker before CasADi is loaded
+from casrotor.benchmark import peak_rss_mb, timed
+
 ROOT = Path(__file__).resolve().parents[1]
 POINT = {"mu": 0.3, "alpha_s_deg": 16.0, "theta0_deg": 3.0}
 STEP_MU = 0.01
@@ -79,19 +83,6 @@ FIELDS = ["family", "structure", "aero", "elements", "n_modes", "n_x",
 
 
 # ============================================================================ worker
-def _rss_mb() -> float:
-    """Peak resident set size of this process so far [MB] (Linux ru_maxrss is in kB)."""
-    import resource
-    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
-
-
-def _timed(fn):
-    """(fn(), wall s, CPU s)."""
-    w, c = time.perf_counter(), time.process_time()
-    out = fn()
-    return out, time.perf_counter() - w, time.process_time() - c
-
-
 def _ipopt_split(solver) -> dict:
     """CPU seconds of the last solve by CasADi's timers: constraint Jacobian, residual, and the
     rest of IPOPT (linear algebra: MUMPS; L-BFGS; line search), with the number of Jacobians."""
@@ -109,10 +100,10 @@ def _floquet(model, method, problem, orbit):
     include the point Jacobians) and ``floquet_modes``. Returns (FloquetResult, CPU s dict);
     the dict's ``total`` is the cost inside ``stability_point`` (factors + modes)."""
     from casrotor.floquet.analysis import floquet_modes
-    _, _, pjac = _timed(lambda: method.point_jacobians(problem, orbit.stats["collocation_states"], orbit.z,
+    _, _, pjac = timed(lambda: method.point_jacobians(problem, orbit.stats["collocation_states"], orbit.z,
                                                        orbit.p))
-    (times, factors), _, fact = _timed(lambda: method.transition_factors(problem, orbit))
-    fl, _, modes = _timed(lambda: floquet_modes(times, factors, model.rotor.rotor_speed_rad_s, n_q=model.n_q,
+    (times, factors), _, fact = timed(lambda: method.transition_factors(problem, orbit))
+    fl, _, modes = timed(lambda: floquet_modes(times, factors, model.rotor.rotor_speed_rad_s, n_q=model.n_q,
                                                 state_kinds=model.dof_kind_of_state(),
                                                 dof_weights=model.dof_mass))
     return fl, {"pjac": pjac, "fact": max(fact - pjac, 0.0), "modes": modes, "total": fact + modes}
@@ -132,30 +123,30 @@ def worker(spec: dict) -> dict:
     from casrotor.rotor import load_rotor
     from casrotor.stability import blade_model, periodic_problem
 
-    out = dict(spec, import_rss_mb=round(_rss_mb(), 1))
+    out = dict(spec, import_rss_mb=round(peak_rss_mb(), 1))
     rotor = load_rotor()
     op = OperatingPoint.from_degrees(**POINT)
     op2 = OperatingPoint.from_degrees(**(POINT | {"mu": POINT["mu"] + STEP_MU}))
     opts = {} if spec["n_modes"] is None else {"n_modes": spec["n_modes"]}
     mesh = SpanwiseMesh(elements=spec["elements"])
-    model, out["model_s"], out["model_cpu_s"] = _timed(
+    model, out["model_s"], out["model_cpu_s"] = timed(
         lambda: blade_model(rotor, spec["structure"], spec["aero"], mesh=mesh, **opts))
     out["n_x"] = model.n_x
     out["rhs_instructions"] = model.rhs.n_instructions()
-    out["model_rss_mb"] = round(_rss_mb(), 1)
+    out["model_rss_mb"] = round(peak_rss_mb(), 1)
 
     # record_time: CasADi's per-function timers in solver.stats() (no effect on the solve)
     method = Collocation(ipopt={"record_time": True} | spec.get("ipopt", {}))
     problem = periodic_problem(model, op)
-    (solver, _, _), out["build_s"], out["build_cpu_s"] = _timed(lambda: method._build(problem))
+    (solver, _, _), out["build_s"], out["build_cpu_s"] = timed(lambda: method._build(problem))
     _, pjac_fn, block = method._point_functions(problem)
     out["pjac_instructions"] = pjac_fn.n_instructions()
     out["block_nnz"] = block.nnz()
-    out["build_rss_mb"] = round(_rss_mb(), 1)
+    out["build_rss_mb"] = round(peak_rss_mb(), 1)
 
-    cold, w, c = _timed(lambda: method.solve(problem))
+    cold, w, c = timed(lambda: method.solve(problem))
     sp = _ipopt_split(solver)
-    (fl, parts), fw, _ = _timed(lambda: _floquet(model, method, problem, cold))
+    (fl, parts), fw, _ = timed(lambda: _floquet(model, method, problem, cold))
     out["jac_nnz"] = method.residual_functions(problem)[1].sparsity_out(1).nnz()
     # cold = what the first stability_point costs once the model exists: build + solve + Floquet
     out |= {"cold_s": out["build_s"] + w + _floquet_wall(fw, parts),
@@ -165,16 +156,16 @@ def worker(spec: dict) -> dict:
             "lag_damping_per_s": fl.mode("lag-1").damping_per_s}
 
     problem2 = periodic_problem(model, op2)
-    step, w, c = _timed(lambda: method.solve(problem2, cold))
+    step, w, c = timed(lambda: method.solve(problem2, cold))
     sp = _ipopt_split(solver)
-    (fl2, parts), fw, _ = _timed(lambda: _floquet(model, method, problem2, step))
+    (fl2, parts), fw, _ = timed(lambda: _floquet(model, method, problem2, step))
     out |= {"step_s": w + _floquet_wall(fw, parts),
             "step_cpu_s": c + parts["total"], "step_iter": sp["iter"], "step_nlp_cpu_s": c,
             "step_jac_cpu_s": sp["jac"], "step_njac": sp["njac"], "step_g_cpu_s": sp["g"],
             "step_ipopt_cpu_s": sp["ipopt"], "step_floquet_cpu_s": parts["total"],
             "step_pjac_cpu_s": parts["pjac"], "step_fact_cpu_s": parts["fact"], "step_modes_cpu_s": parts["modes"],
             "step_lag_damping_per_s": fl2.mode("lag-1").damping_per_s}
-    out["peak_rss_mb"] = round(_rss_mb(), 1)
+    out["peak_rss_mb"] = round(peak_rss_mb(), 1)
     return out
 
 
