@@ -29,6 +29,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 import numpy as np
+import scipy.linalg
 
 from casrotor.errors import ModeNotFound
 from casrotor.floquet.labels import label_modes
@@ -40,7 +41,8 @@ class FloquetMode:
     resolved, >= 0 (the conjugate partner is not listed separately); participation: share of
     each structural kind ("flap", "lag", "torsion") in the kinetic energy of the mode over the
     period (sum_k M_ii |dq_i/dt(t_k)|^2; the displacements when the states carry no rates), and
-    "structural": the share of structural states in the whole (scaled) eigenvector history;
+    "structural": the structural states' share of the mode's participation factors
+    (``structural_participation``), which does not depend on the units of any state;
     shape: the same kinetic-energy share per structural dof; vector: the mode's structural
     state at t = 0 (displacements then rates, each times sqrt(M_ii)), complex, unit norm, phase
     fixed so that its largest component is real positive, conjugated with the mode when the
@@ -133,9 +135,10 @@ def floquet_modes(times, factors, rotor_speed_rad_s: float = 1.0, *, n_q: int | 
     times = np.asarray(times, dtype=float)
     period = float(times[-1] - times[0])
     mono = product(factors)
-    lam, vec = np.linalg.eig(mono)
+    lam, left, vec = scipy.linalg.eig(mono, left=True, right=True)
     nx = mono.shape[0]
     n_q = nx if n_q is None else n_q
+    structural_share = structural_participation(left, vec, min(2 * n_q, nx))
     kinds = tuple(state_kinds) if state_kinds is not None else ("state",) * nx
     scale = np.ones(nx) if state_scale is None else np.asarray(state_scale, float)
     dofw = np.ones(n_q) if dof_weights is None else np.asarray(dof_weights, float)
@@ -172,8 +175,7 @@ def floquet_modes(times, factors, rotor_speed_rad_s: float = 1.0, *, n_q: int | 
         part = {}
         for kind, wgt in zip(kinds[:n_q], weights):
             part[kind] = part.get(kind, 0.0) + wgt / total
-        whole = np.sum(np.abs(h) ** 2)
-        part["structural"] = float(np.sum(np.abs(h[:, :2 * n_q]) ** 2) / max(whole, 1e-300))
+        part["structural"] = float(structural_share[i])
         modes.append(FloquetMode(multiplier=complex(li), exponent=complex(eta),
                                  damping_per_s=float(-eta.real * rotor_speed_rad_s),
                                  frequency_per_rev=float(freq * period / (2 * np.pi)),
@@ -184,6 +186,25 @@ def floquet_modes(times, factors, rotor_speed_rad_s: float = 1.0, *, n_q: int | 
     return FloquetResult(modes=tuple(modes), monodromy=mono, period=period,
                          rotor_speed_rad_s=rotor_speed_rad_s,
                          indicators={"eigen_closure": float(closure), "n_factors": len(factors)})
+
+
+def structural_participation(left, right, n_structural: int) -> np.ndarray:
+    """Share of the first ``n_structural`` states in each eigenvalue's participation factors.
+
+    The participation factor of state k in eigenvalue i is p_ki = w_ki^* v_ki / (w_i^H v_i),
+    with v_i, w_i the right and left eigenvectors of the monodromy matrix (Perez-Arriaga,
+    Verghese and Schweppe, IEEE Trans. PAS-101, 1982); the p_ki of one eigenvalue sum to 1.
+    A change of units of the states, x -> S x with S diagonal, maps v_i -> S v_i and
+    w_i -> S^-1 w_i and leaves every p_ki unchanged, so the share sum_{k structural} |p_ki| /
+    sum_k |p_ki| compares structural and aerodynamic states without weighing modal amplitudes
+    against circulation-like stall states. (The share of the eigenvector's norm, used before,
+    depends on those units: at the flap-lag-torsion blade with the identified ONERA set at
+    mu = 0.3 the lag mode had a norm share of 0.002 and lost its place to stall modes damped at
+    200 1/s.) Taken at t = 0: the left eigenvectors at other phases would need the inverse
+    transition, which is ill-conditioned for the heavily damped stall modes."""
+    products = np.abs(np.conj(left) * right)
+    norms = np.maximum(products.sum(axis=0), 1e-300)
+    return products[:n_structural].sum(axis=0) / norms
 
 
 def _mode_vector(x0, n_q: int, nx: int, dofw, conjugate: bool) -> tuple:

@@ -5,12 +5,14 @@ The rule (docs/theory/blade_model_and_floquet.md, "Mode identification"):
 
 1. **Structural or aerodynamic.** Every eigenvalue of the monodromy matrix belongs to one
    state direction; the structural states (displacements and rates, 2 n_q of them) own 2 n_q
-   eigenvalues. The modes are ranked by the share of structural states in their scaled
-   eigenvector history (``participation["structural"]``) and taken in that order while the
-   budget of 2 n_q eigenvalues lasts: a complex pair costs 2, a real multiplier 1. The rest are
-   aerodynamic (stall or inflow states) and are labelled ``aero-N``, numbered by frequency.
-   Ranking rather than a fixed threshold keeps this independent of how the aerodynamic states
-   are scaled; counting eigenvalues rather than modes makes a structural pair that has split
+   eigenvalues. The modes are ranked by the structural states' share of their participation
+   factors (``participation["structural"]``, casrotor.floquet.analysis.
+   structural_participation: products of left and right eigenvector components, unchanged by
+   any rescaling of the states) and taken in that order while the budget of 2 n_q eigenvalues
+   lasts: a complex pair costs 2, a real multiplier 1. The rest are aerodynamic (stall or
+   inflow states) and are labelled ``aero-N``, numbered by frequency. Participation factors
+   rather than eigenvector norms, and ranking rather than a fixed threshold, keep this
+   independent of the units of the aerodynamic states; counting eigenvalues rather than modes makes a structural pair that has split
    into two real multipliers (locked onto a multiple of 1/2 per rev) cost what it cost before
    the split, so no structural mode is pushed out to ``aero`` by the split (with linear
    aerodynamics, which has no aerodynamic states, no mode is ever labelled ``aero``).
