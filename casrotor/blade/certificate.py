@@ -7,7 +7,9 @@ state vector is unchanged:
 
 - ``time``: the periodic method's mesh (collocation: twice the intervals; shooting: twice the
   segments and tighter integrator tolerances; the method's own ``refined()``);
-- ``spanwise``: the aerodynamic quadrature (twice the elements, same Gauss points each);
+- ``spanwise``: the aerodynamic quadrature (twice the elements, same Gauss points each; where
+  that would exceed the theory's station limit, one more Gauss point per element instead,
+  ``spanwise_refinement``);
 - ``modes``: the modes per motion of an elastic blade (two more, MODE_STEP).
 
 The estimate of each is the change of the lag-mode damping under its refinement: an estimate of
@@ -66,14 +68,31 @@ def refinements(method, blade) -> dict:
     """{kind: (method, blade) or None}: the one-step refinement of each discretisation of the
     point; None where it is not attempted (spanwise beyond max_stations, modes beyond
     MAX_MODES), so that the certificate cannot claim that discretisation."""
-    spanwise = SpanwiseMesh(2 * blade.mesh.elements, blade.mesh.points)
+    spanwise = spanwise_refinement(blade.mesh, max_stations(blade.aero))
     out = {"time": (method.refined(), blade),
-           "spanwise": ((method, blade.with_(mesh=spanwise))
-                        if spanwise.elements * spanwise.points <= max_stations(blade.aero) else None)}
+           "spanwise": (method, blade.with_(mesh=spanwise)) if spanwise is not None else None}
     if blade.elastic:
         out["modes"] = ((method, blade.with_(n_modes=min(blade.n_modes + MODE_STEP, MAX_MODES)))
                         if blade.n_modes < MAX_MODES else None)
     return out
+
+
+def spanwise_refinement(mesh: SpanwiseMesh, limit: int):
+    """The refinement of a spanwise mesh: twice the elements when that stays within ``limit``
+    stations, else one more Gauss point per element when that does, else None.
+
+    Doubling the elements is the refinement whose error ratio is known for a smooth integrand
+    (2^(2p) for p Gauss points); the extra Gauss point is the cheaper one (5 x 3 -> 5 x 4 is 20
+    stations, 10 x 3 would be 30) and is what lets a stall theory's default (5 x 3,
+    casrotor.blade.defaults) be estimated at all within the 20-station limit. Rigid blade,
+    ONERA dynamic stall, mu = 0.3, theta0 = 3 deg, alpha_s = 16 deg: 5 x 2, 5 x 3, 5 x 4 give
+    -0.38749, -0.39019, -0.39071 1/s, changes of 2.7e-3 and 5.2e-4 (docs/validation.md,
+    "Spanwise quadrature")."""
+    doubled = SpanwiseMesh(2 * mesh.elements, mesh.points)
+    if doubled.elements * doubled.points <= limit:
+        return doubled
+    extra = SpanwiseMesh(mesh.elements, mesh.points + 1)
+    return extra if extra.elements * extra.points <= limit else None
 
 
 def describe_discretisation(kind: str, method, blade) -> str:

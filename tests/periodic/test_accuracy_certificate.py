@@ -135,3 +135,15 @@ def test_refinements_that_are_not_attempted_cannot_certify():
     assert kinds["time"]["error_estimate_per_s"] == 0.0
     assert kinds["spanwise"]["error_estimate_per_s"] == float("inf")
     assert res.accuracy["certified"] is False
+
+
+def test_spanwise_refinement_doubles_elements_and_falls_back_to_one_more_gauss_point():
+    """Doubling within the station limit; one more Gauss point where doubling would exceed it
+    (the stall theories' 5 x 3 default would need 30 stations doubled, 20 with 5 x 4); none when
+    both exceed it."""
+    from casrotor.blade.certificate import spanwise_refinement
+
+    assert spanwise_refinement(SpanwiseMesh(5, 2), 20) == SpanwiseMesh(10, 2)
+    assert spanwise_refinement(SpanwiseMesh(5, 3), 20) == SpanwiseMesh(5, 4)
+    assert spanwise_refinement(SpanwiseMesh(5, 4), 20) is None
+    assert spanwise_refinement(SpanwiseMesh(5, 3), 100) == SpanwiseMesh(10, 3)
