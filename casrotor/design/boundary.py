@@ -136,6 +136,16 @@ def check_parameter_values(name: str, values, label: str) -> None:
         limits.check(name, math.degrees(v) if rng.unit == "deg" else float(v), label=label)
 
 
+def inside_ranges(name: str, value: float, bounds: dict | None = None) -> bool:
+    """Whether ``value`` of ``name`` (library unit, radians for angles) lies in its
+    casrotor.limits range and in ``bounds`` {name: (lo, hi)} (library units) where given."""
+    rng = limits.RANGES.get(name)
+    if rng is not None and not rng.contains(math.degrees(value) if rng.unit == "deg" else float(value)):
+        return False
+    lo, hi = (bounds or {}).get(name, (-math.inf, math.inf))
+    return bool(lo <= value <= hi)
+
+
 def stability_boundary(rotor, op, param: str = "theta0", margin: float = 0.0, blade: BladeSpec = BladeSpec(),
                        method: Collocation | None = None, trim=None, start: float | None = None,
                        mode: str = "lag-1", tol: float = 1e-9, max_iter: int = 15, max_step: float | None = None,
@@ -274,12 +284,21 @@ def boundary_branch(rotor, op, param: str, over: str, margin: float = 0.0, blade
     op's value of ``over``; then ``n_points`` steps of arclength ``step`` in the scaled plane
     (param / scales[0], over / scales[1]), starting towards increasing ``over`` if direction > 0.
     Predictor along the tangent of the damping contour sigma = margin (from the two exact
-    derivatives), corrector by Newton on [sigma - margin, tangent . (y - y_pred)] = 0. bounds:
-    {name: (lo, hi)} ends the branch when left."""
+    derivatives), corrector by Newton on [sigma - margin, tangent . (y - y_pred)] = 0.
+
+    The branch stays in the box where the models hold: the casrotor.limits ranges of ``param``
+    and ``over`` (e.g. mu in [0, 1], theta0 in [-20, 20] deg) intersected with ``bounds``
+    {name: (lo, hi)} (library units, radians for angles; further names also end the branch).
+    It ends at the last point inside (inside_ranges); a corrected point outside is dropped, and
+    a first boundary point outside gives an empty list (no boundary where the models hold)."""
     method = default_collocation(blade.aero) if method is None else method
     if not isinstance(method, Collocation):
         raise InputError("boundary: Newton uses the exact collocation sensitivities; choose the collocation method")
+    if start is not None:
+        check_parameter_values(param, (start,), f"start of {param}")
     setup = point_setup(rotor, op, (param, over), blade, trim)
+    names = tuple(dict.fromkeys((param, over) + tuple(bounds or ())))
+    inside = partial(_in_box, setup, names, bounds)
     iv, is_ = setup.index(param), setup.index(over)
     fv, fs = setup.factors.get(param, 1.0), setup.factors.get(over, 1.0)
     sv, ss = (float(v) for v in scales)
@@ -290,6 +309,8 @@ def boundary_branch(rotor, op, param: str, over: str, margin: float = 0.0, blade
     point, p = _newton(setup, method, p, param, margin, mode, guess, tol=tol, max_iter=max_iter,
                        max_step=None, also=(over,))
     point = _with_other(point, over, setup.value(over, p))
+    if not inside(p):
+        return []
     points = [point]
     if progress is not None:
         progress(point)
@@ -322,22 +343,31 @@ def boundary_branch(rotor, op, param: str, over: str, margin: float = 0.0, blade
             h *= 0.5
         if found is None:
             return points
-        y, sens, m, history = found
-        orbit = sens.orbit
-        p = set_scaled(p, y)
-        point = BoundaryPoint(parameter=param, value=setup.value(param, p), margin=margin, mode=mode,
-                              damping_per_s=m.damping_per_s, frequency_per_rev=m.frequency_per_rev,
-                              slope=m.d_damping[param], iterations=len(history), history=tuple(history),
-                              converged=True, wall_time_s=time.perf_counter() - start_time,
-                              other={over: setup.value(over, p)}, d_other={over: m.d_damping[over]},
-                              sensitivity=sens, orbit=orbit)
+        if not inside(set_scaled(p, found[0])):
+            return points
+        p = set_scaled(p, found[0])
+        point = _arclength_point(setup, param, over, margin, mode, p, found, time.perf_counter() - start_time)
         points.append(point)
         if progress is not None:
             progress(point)
-        if bounds and any(not (lo <= (setup.value(n, p)) <= hi) for n, (lo, hi) in bounds.items()):
-            return points
         t = tangent(point, t)
     return points
+
+
+def _in_box(setup, names, bounds, p) -> bool:
+    """Whether every parameter of ``names`` at parameters p is inside_ranges (with ``bounds``)."""
+    return all(inside_ranges(n, setup.value(n, p), bounds) for n in names)
+
+
+def _arclength_point(setup, param, over, margin, mode, p, found, wall) -> BoundaryPoint:
+    """The BoundaryPoint of a converged corrector ``found`` = (y, sensitivity, mode, history)
+    at parameters p, ``wall`` seconds after its predictor."""
+    _, sens, m, history = found
+    return BoundaryPoint(parameter=param, value=setup.value(param, p), margin=margin, mode=mode,
+                         damping_per_s=m.damping_per_s, frequency_per_rev=m.frequency_per_rev,
+                         slope=m.d_damping[param], iterations=len(history), history=tuple(history),
+                         converged=True, wall_time_s=wall, other={over: setup.value(over, p)},
+                         d_other={over: m.d_damping[over]}, sensitivity=sens, orbit=sens.orbit)
 
 
 def _corrector(setup, method, to_p, y_pred, t, orbit, names, mode, margin, scales, tol, max_iter):
