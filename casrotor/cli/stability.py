@@ -14,7 +14,7 @@ from __future__ import annotations
 import json
 import sys
 
-from casrotor.cli import applicable, argtypes, options, paths, rotor_level
+from casrotor.cli import applicable, argtypes, failures, options, paths, rotor_level
 from casrotor.cli import trim as trim_command
 from casrotor.cli.meta import provenance
 from casrotor.io import json_clean
@@ -70,7 +70,8 @@ def run(args) -> int:
     rotor = options.load(args)
     op = options.operating_point(args, args.mu, args.theta0)
     blade = options.blade_spec(args)
-    res = stability_point(rotor, op, blade, method=options.method(args), tol=args.tol if args.tol > 0 else None)
+    with failures.with_hint(args):
+        res = stability_point(rotor, op, blade, method=options.method(args), tol=args.tol if args.tol > 0 else None)
     out = provenance(rotor) | res.as_dict()
     certified = out["accuracy"].get("certified", True)
     if args.disk_map:

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import json
 
-from casrotor.cli import applicable, options
+from casrotor.cli import applicable, failures, options
 from casrotor.cli.meta import provenance
 from casrotor.io import json_clean
 
@@ -30,7 +30,8 @@ def run(args) -> int:
     trim = options.trim(args)
     rotor = options.load(args)
     op = options.operating_point(args, args.mu, args.theta0)
-    res = trim_point(rotor, op, trim, method=options.method(args), blade=options.blade_spec(args))
+    with failures.with_hint(args):
+        res = trim_point(rotor, op, trim, method=options.method(args), blade=options.blade_spec(args))
     out = provenance(rotor) | res.as_dict()
     if args.json:
         print(json.dumps(json_clean(out), indent=2))   # no Infinity or NaN in the JSON

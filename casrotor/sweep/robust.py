@@ -7,7 +7,14 @@ Tried in order, each logged, until one converges:
    in ``homotopy_steps`` steps, each warm-started from the last;
 3. continuation in collective from theta0 = 0 at the target mu (the orbit of a lightly
    loaded blade is close to the trivial one);
-4. the other periodic method (shooting if collocation failed, and vice versa), cold.
+4. the requested collocation again, with its iteration limit raised to ``escalated_max_iter``
+   (default casrotor.blade.solve_budgets.ESCALATED_MAX_ITER, 200; only when that is more than
+   the method's): the dynamic-stall theories' default limit (40) reports a deep-stall cold
+   start as not converged quickly, and some of those converge cold with more iterations (183
+   at mu = 0.4, theta0 = 10 deg, docs/method_study.md) where the continuations fail;
+5. the other periodic method (shooting if collocation failed, and vice versa), cold.
+
+Rungs 1-3 use the method's iteration limit: warm continuation steps need 3-4 iterations.
 
 A point that still fails raises ConvergenceError naming the point and every strategy tried with
 its reason; nothing is returned.
@@ -36,6 +43,7 @@ import numpy as np
 
 from casrotor import interrupts
 from casrotor.blade.defaults import default_collocation
+from casrotor.blade.solve_budgets import ESCALATED_MAX_ITER, default_max_iter
 from casrotor.blade.spec import BladeSpec
 from casrotor.errors import ConvergenceError
 from casrotor.rotor.operating import OperatingPoint
@@ -100,14 +108,19 @@ def _with_wall_limit(method, seconds: float):
 
 
 def robust_point(rotor, op: OperatingPoint, blade: BladeSpec = BladeSpec(), method=None,
-                 guess=None, homotopy_steps: int = 5, log=None, budget_s: float = DEFAULT_BUDGET_S):
+                 guess=None, homotopy_steps: int = 5, log=None, budget_s: float = DEFAULT_BUDGET_S,
+                 escalated_max_iter: int = ESCALATED_MAX_ITER):
     """stability_point with the fallback ladder above, within ``budget_s`` seconds of wall time
     (see the module docstring). ``log``: list receiving one line per strategy tried. Returns
-    the StabilityResult; its accuracy dict names the strategy used."""
+    the StabilityResult; its accuracy dict names the strategy used. ``method`` None: the
+    theory's default collocation with its iteration limit (casrotor.blade.solve_budgets)."""
     if not budget_s > 0:
         raise ValueError(f"budget_s must be positive, got {budget_s!r}")
     budget = _Budget(budget_s)
-    method = default_collocation(blade.aero) if method is None else method
+    if method is None:
+        method = default_collocation(blade.aero, max_iter=default_max_iter(blade.aero))
+    escalated = (_with_wall_limit(replace(method, max_iter=int(escalated_max_iter)), budget_s)
+                 if isinstance(method, Collocation) and escalated_max_iter > method.max_iter else None)
     # the other periodic method, same iteration budget (collocation on the theory's default mesh)
     other = _with_wall_limit(method.counterpart(default_collocation(blade.aero)), budget_s)
     method = _with_wall_limit(method, budget_s)
@@ -150,6 +163,7 @@ def robust_point(rotor, op: OperatingPoint, blade: BladeSpec = BladeSpec(), meth
         ("direct", lambda: solve(op, method, guess)),
         (f"continuation in mu from 0 ({homotopy_steps} steps)", march("mu", 0.0, op.mu)),
         (f"continuation in theta0 from 0 ({homotopy_steps} steps)", march("theta0", 0.0, op.theta0)),
+    ] + ([(f"direct with {escalated.max_iter} iterations", lambda: solve(op, escalated, guess))] if escalated else []) + [
         (f"other method ({other.name})", lambda: solve(op, other)),
     ]
     point = (f"mu = {op.mu:.3f}, theta0 = {math.degrees(op.theta0):.2f} deg, "

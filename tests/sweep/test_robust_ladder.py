@@ -32,12 +32,28 @@ def test_point_failing_cold_converges_through_the_ladder():
 
 
 def test_impossible_point_fails_with_a_clear_error():
+    # escalated to 2 iterations only: still fewer than the cold solve's 6
     with pytest.raises(ConvergenceError) as info:
-        robust_point(ROTOR, OP, method=Collocation(max_iter=1, intervals=12, degree=2), homotopy_steps=2)
+        robust_point(ROTOR, OP, method=Collocation(max_iter=1, intervals=12, degree=2), homotopy_steps=2,
+                     escalated_max_iter=2)
     message = str(info.value)
     assert "mu = 0.550, theta0 = 6.00 deg, alpha_s = 16.00 deg" in message
-    for strategy in ("direct", "continuation in mu", "continuation in theta0", "other method"):
+    for strategy in ("direct", "continuation in mu", "continuation in theta0", "direct with 2 iterations",
+                     "other method"):
         assert strategy in message
+
+
+def test_the_ladder_escalates_the_iteration_limit_where_that_makes_it_converge():
+    """With 1 iteration every continuation step fails (hover alone needs 4); the rung that
+    raises the limit (to the default 200) converges the cold solve, to the direct damping."""
+    mesh = dict(intervals=12, degree=2)
+    log = []
+    res = robust_point(ROTOR, OP, method=Collocation(max_iter=1, **mesh), homotopy_steps=2, log=log)
+    assert res.accuracy["strategy"] == "direct with 200 iterations"
+    assert [line.split(":")[0] for line in log[:3]] == ["direct", "continuation in mu from 0 (2 steps)",
+                                                        "continuation in theta0 from 0 (2 steps)"]
+    direct = stability_point(ROTOR, OP, method=Collocation(**mesh))
+    assert res.lag_mode.damping_per_s == pytest.approx(direct.lag_mode.damping_per_s, abs=1e-8)
 
 
 def test_the_ladder_stops_when_its_time_budget_is_spent(monkeypatch):
