@@ -12,6 +12,7 @@ from __future__ import annotations
 import os
 
 from casrotor.aero.registry import AERO_THEORIES
+from casrotor.blade.solve_budgets import default_max_iter, describe_defaults as describe_max_iter
 from casrotor.cli import argtypes as types
 from casrotor.errors import InputError
 from casrotor.rotor.params import HINGE_SEQUENCES
@@ -55,7 +56,8 @@ def add_point_options(sp, *, sweep: bool) -> None:
     sp.add_argument("--scheme", choices=("legendre", "radau"), default="legendre", help="collocation points")
     sp.add_argument("--segments", type=types.sized("segments"), default=2,
                     help="shooting segments (docs/method_study.md)")
-    sp.add_argument("--max-iter", type=types.sized("max_iter"), default=200, help="IPOPT or Newton iteration limit")
+    sp.add_argument("--max-iter", type=types.sized("max_iter"), default=None,
+                    help=f"IPOPT or Newton iteration limit (default: {describe_max_iter()})")
     sp.add_argument("--spanwise", choices=("default", "seed"), default="default",
                     help="spanwise quadrature: the theory's default (5 elements x 2 Gauss points; 5 x 3 for "
                          "quasisteady) or the seed's 5 midpoint stations")
@@ -135,14 +137,19 @@ def intervals(args) -> int:
     return args.intervals if args.intervals is not None else default_intervals(args.aero)
 
 
+def max_iter(args, method_name: str) -> int:
+    """--max-iter, or the default of ``method_name`` for the theory (casrotor.blade.solve_budgets)."""
+    return args.max_iter if args.max_iter is not None else default_max_iter(args.aero, method_name)
+
+
 def method(args):
     """The periodic method named by --method with its mesh, iteration limit and --jit."""
     from casrotor.periodic.collocation import Collocation
     from casrotor.periodic.shooting import Shooting
     if args.method == "collocation":
         return Collocation(intervals=intervals(args), degree=args.degree, scheme=args.scheme,
-                           max_iter=args.max_iter, jit=args.jit)
-    return Shooting(segments=args.segments, max_iter=args.max_iter)
+                           max_iter=max_iter(args, "collocation"), jit=args.jit)
+    return Shooting(segments=args.segments, max_iter=max_iter(args, "shooting"))
 
 
 def other_method(args):
@@ -154,7 +161,8 @@ def other_method(args):
     from casrotor.periodic.shooting import Shooting
     if args.method == "collocation":
         return Shooting(segments=args.segments)
-    return Collocation(intervals=intervals(args), degree=args.degree, jit=args.jit)
+    return Collocation(intervals=intervals(args), degree=args.degree, jit=args.jit,
+                       max_iter=default_max_iter(args.aero, "collocation"))
 
 
 def check_trim_parameters(args, names, option: str) -> None:
