@@ -13,6 +13,7 @@ import math
 from dataclasses import dataclass, replace
 
 from casrotor.blade.defaults import default_intervals, default_spanwise
+from casrotor.blade.solve_budgets import default_max_iter
 from casrotor.errors import InputError
 
 
@@ -80,7 +81,7 @@ class FigureSettings:
     intervals: int | None = None
     degree: int = 4
     scheme: str = "legendre"
-    max_iter: int = 200
+    max_iter: int | None = None        # None: the theory's limit (casrotor.blade.solve_budgets)
     elements: int | None = None        # spanwise quadrature; None: the theory's default
     gauss_points: int | None = None    # (casrotor.blade.defaults.DEFAULT_SPANWISE)
     mesh_check: bool = True
@@ -142,7 +143,7 @@ class FigureSettings:
                 specs.append(BranchSpec(key, a.structure, a.G, aero, float(theta0),
                                         self.alpha_s_deg, self.coupling, tuple(self.mus),
                                         self.intervals or default_intervals(aero), self.degree, self.scheme,
-                                        self.max_iter, *self.spanwise(aero), self.mesh_check,
+                                        self.max_iter or default_max_iter(aero), *self.spanwise(aero), self.mesh_check,
                                         self.rotor, self.verbose, self.jit))
         return sorted(specs, key=lambda s: -s.cost_estimate())
 
