@@ -416,6 +416,41 @@ def test_mutated_airfoil_tables_are_refused(data):
     assert_refused(argv, "mutated airfoil table")
 
 
+@settings(max_examples=30, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(st.data())
+def test_mutated_base_coefficient_files_of_the_fit_are_refused(data):
+    """airfoil-fit --base: the coefficient file that gives the fit its start, prior and fixed values."""
+    path = Path(fresh_dir()) / "base.toml"
+    path.write_text(mutate_toml(ONERA_TEXT, data, ("attached", "lift", "drag", "moment")))
+    assert_refused(bases()["airfoil-fit"] + ["--base", str(path)], "mutated coefficient file")
+
+
+@settings(max_examples=20, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(st.data())
+def test_mutated_airfoil_tables_of_the_fit_are_refused(data):
+    """airfoil-fit --airfoil given a table path: the static curves of the fitted model."""
+    path = Path(fresh_dir()) / "naca0012.csv"
+    path.write_text(mutate_csv(AIRFOIL_TEXT, data))
+    assert_refused(bases()["airfoil-fit"] + ["--airfoil", str(path)], "mutated airfoil table")
+
+
+ELASTIC_STRUCTURES = {"elastic_blade": ("flap-lag", "flap-lag-torsion", "modified-flap-lag-torsion"),
+                      "modified_model": ("modified-flap-lag-torsion",)}
+
+
+@settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(st.data())
+def test_mutated_elastic_tables_are_refused_before_a_solve(data):
+    """The [elastic_blade] and [modified_model] tables of a rotor file, read when a command
+    names a structure that uses them: refused before the solve like the rest of the file."""
+    table = data.draw(st.sampled_from(sorted(ELASTIC_STRUCTURES)))
+    path = Path(fresh_dir()) / "rotor.toml"
+    path.write_text(mutate_toml(ROTOR_TEXT, data, (table,)))
+    command = data.draw(st.sampled_from(ROTOR_COMMANDS))
+    structure = data.draw(st.sampled_from(ELASTIC_STRUCTURES[table]))
+    assert_refused(bases()[command] + [str(path), "--structure", structure], "mutated elastic table")
+
+
 def test_zz_no_fake_left_behind():
     """No casrotor module kept the guard's fake after the fuzz (the tests that follow in the
     same session must solve for real)."""
