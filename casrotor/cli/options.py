@@ -103,8 +103,11 @@ def load(args):
     if args.rotor is not None and not args.rotor.strip():
         raise InputError("ROTOR: empty name; give a rotor TOML file or a shipped name, or leave it out")
     from casrotor.cli.paths import os_errors_refused
+    from casrotor.cli.rotor_tables import check_structure_tables
     with os_errors_refused("ROTOR"):
-        return load_rotor(args.rotor) if args.rotor is not None else load_rotor()
+        rotor = load_rotor(args.rotor) if args.rotor is not None else load_rotor()
+    check_structure_tables(rotor, getattr(args, "structure", None))   # before any solve
+    return rotor
 
 
 def operating_point(args, mu, theta0):
