@@ -22,7 +22,7 @@ its reason; nothing is returned.
 Time budget: the whole ladder gets ``budget_s`` seconds of wall time. The clock is checked
 before every solve (each rung, each continuation step); once it has run out, the remaining rungs
 are not tried and the error says so. Collocation solves are also given IPOPT's
-``max_wall_time`` equal to the budget. A shooting solve (Newton on CVODES) has no such option
+``max_wall_time``: the budget, a third of it (DIRECT_SHARE) for the cold direct rung. A shooting solve (Newton on CVODES) has no such option
 and can take many minutes (468 s for the flap-lag-torsion blade at mu = 0.55); in the main
 thread a SIGALRM timer therefore stops whatever runs when the budget ends (CasADi checks for
 signals inside IPOPT and CVODES and ends the solve). Elsewhere (a worker thread) only the
@@ -59,6 +59,13 @@ from casrotor.periodic.collocation import Collocation
 # rung thus needs 1-3 minutes; 600 s is a margin of 3 or more at that load, and a clear answer
 # within ten minutes.
 DEFAULT_BUDGET_S = 600.0
+# Share of the budget the first rung (the cold direct solve) may use (its IPOPT max_wall_time).
+# Measured on that case at load ~14 with the whole budget open to it: the direct solve was
+# still iterating when the 600 s ran out, and the continuation that converges the point was
+# never tried (scripts/robust_ladder_probe.py). A third leaves two thirds to the rungs that
+# converge such points step by step; a good cold solve needs well under it (61 s including the
+# model build for the same blade at alpha_s = 0 at load 2).
+DIRECT_SHARE = 1.0 / 3.0
 
 
 class _Budget:
@@ -123,6 +130,7 @@ def robust_point(rotor, op: OperatingPoint, blade: BladeSpec = BladeSpec(), meth
                  if isinstance(method, Collocation) and escalated_max_iter > method.max_iter else None)
     # the other periodic method, same iteration budget (collocation on the theory's default mesh)
     other = _with_wall_limit(method.counterpart(default_collocation(blade.aero)), budget_s)
+    direct = _with_wall_limit(method, DIRECT_SHARE * budget_s)
     method = _with_wall_limit(method, budget_s)
     tried = []
 
@@ -160,7 +168,7 @@ def robust_point(rotor, op: OperatingPoint, blade: BladeSpec = BladeSpec(), meth
         return run
 
     ladder = [
-        ("direct", lambda: solve(op, method, guess)),
+        ("direct", lambda: solve(op, direct, guess)),
         (f"continuation in mu from 0 ({homotopy_steps} steps)", march("mu", 0.0, op.mu)),
         (f"continuation in theta0 from 0 ({homotopy_steps} steps)", march("theta0", 0.0, op.theta0)),
     ] + ([(f"direct with {escalated.max_iter} iterations", lambda: solve(op, escalated, guess))] if escalated else []) + [

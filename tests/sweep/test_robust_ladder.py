@@ -59,7 +59,7 @@ def test_the_ladder_escalates_the_iteration_limit_where_that_makes_it_converge()
 def test_the_ladder_stops_when_its_time_budget_is_spent(monkeypatch):
     """Every rung fails after 0.2 s (a stand-in solve); with a 0.5 s budget the ladder stops
     before the last rungs and says so, and each collocation solve carries IPOPT's
-    max_wall_time equal to the budget."""
+    max_wall_time (a third of the budget for the direct rung, the budget for the others)."""
     import time
 
     from casrotor.sweep import robust
@@ -77,7 +77,9 @@ def test_the_ladder_stops_when_its_time_budget_is_spent(monkeypatch):
         robust_point(ROTOR, OP, method=Collocation(intervals=12, degree=2), budget_s=0.5)
     # at most the solves started before 0.5 s, each 0.2 s (plus scheduling on a loaded machine)
     assert 2 <= len(seen) <= 3 and time.perf_counter() - start < 5.0
-    assert all(m.ipopt["ipopt.max_wall_time"] == 0.5 for m in seen)
+    # the cold direct rung gets a third of the budget, the others all of it
+    assert seen[0].ipopt["ipopt.max_wall_time"] == pytest.approx(robust.DIRECT_SHARE * 0.5)
+    assert all(m.ipopt["ipopt.max_wall_time"] == 0.5 for m in seen[1:])
     assert "direct: stand-in failure" in str(info.value)
 
 
