@@ -27,7 +27,7 @@ os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 def _values(text):
     if ":" in text:
         start, stop, step = (float(v) for v in text.split(":"))
-        n = int(round((stop - start) / step)) + 1
+        n = int((stop - start) / step + 1e-9) + 1      # stop included when on the grid, never passed
         return [round(start + i * step, 10) for i in range(n)]
     return [float(v) for v in text.split(",")]
 
