@@ -7,7 +7,14 @@ Tried in order, each logged, until one converges:
    in ``homotopy_steps`` steps, each warm-started from the last;
 3. continuation in collective from theta0 = 0 at the target mu (the orbit of a lightly
    loaded blade is close to the trivial one);
-4. the other periodic method (shooting if collocation failed, and vice versa), cold.
+4. the requested collocation again, with its iteration limit raised to ``escalated_max_iter``
+   (default casrotor.blade.solve_budgets.ESCALATED_MAX_ITER, 200; only when that is more than
+   the method's): the dynamic-stall theories' default limit (40) reports a deep-stall cold
+   start as not converged quickly, and some of those converge cold with more iterations (183
+   at mu = 0.4, theta0 = 10 deg, docs/method_study.md) where the continuations fail;
+5. the other periodic method (shooting if collocation failed, and vice versa), cold.
+
+Rungs 1-3 use the method's iteration limit: warm continuation steps need 3-4 iterations.
 
 A point that still fails raises ConvergenceError naming the point and every strategy tried with
 its reason; nothing is returned.
@@ -15,7 +22,7 @@ its reason; nothing is returned.
 Time budget: the whole ladder gets ``budget_s`` seconds of wall time. The clock is checked
 before every solve (each rung, each continuation step); once it has run out, the remaining rungs
 are not tried and the error says so. Collocation solves are also given IPOPT's
-``max_wall_time`` equal to the budget. A shooting solve (Newton on CVODES) has no such option
+``max_wall_time``: the budget, a third of it (DIRECT_SHARE) for the cold direct rung. A shooting solve (Newton on CVODES) has no such option
 and can take many minutes (468 s for the flap-lag-torsion blade at mu = 0.55); in the main
 thread a SIGALRM timer therefore stops whatever runs when the budget ends (CasADi checks for
 signals inside IPOPT and CVODES and ends the solve). Elsewhere (a worker thread) only the
@@ -36,6 +43,7 @@ import numpy as np
 
 from casrotor import interrupts
 from casrotor.blade.defaults import default_collocation
+from casrotor.blade.solve_budgets import ESCALATED_MAX_ITER, default_max_iter
 from casrotor.blade.spec import BladeSpec
 from casrotor.errors import ConvergenceError
 from casrotor.rotor.operating import OperatingPoint
@@ -51,6 +59,13 @@ from casrotor.periodic.collocation import Collocation
 # rung thus needs 1-3 minutes; 600 s is a margin of 3 or more at that load, and a clear answer
 # within ten minutes.
 DEFAULT_BUDGET_S = 600.0
+# Share of the budget the first rung (the cold direct solve) may use (its IPOPT max_wall_time).
+# Measured on that case at load ~14 with the whole budget open to it: the direct solve was
+# still iterating when the 600 s ran out, and the continuation that converges the point was
+# never tried (scripts/robust_ladder_probe.py). A third leaves two thirds to the rungs that
+# converge such points step by step; a good cold solve needs well under it (61 s including the
+# model build for the same blade at alpha_s = 0 at load 2).
+DIRECT_SHARE = 1.0 / 3.0
 
 
 class _Budget:
@@ -100,16 +115,22 @@ def _with_wall_limit(method, seconds: float):
 
 
 def robust_point(rotor, op: OperatingPoint, blade: BladeSpec = BladeSpec(), method=None,
-                 guess=None, homotopy_steps: int = 5, log=None, budget_s: float = DEFAULT_BUDGET_S):
+                 guess=None, homotopy_steps: int = 5, log=None, budget_s: float = DEFAULT_BUDGET_S,
+                 escalated_max_iter: int = ESCALATED_MAX_ITER):
     """stability_point with the fallback ladder above, within ``budget_s`` seconds of wall time
     (see the module docstring). ``log``: list receiving one line per strategy tried. Returns
-    the StabilityResult; its accuracy dict names the strategy used."""
+    the StabilityResult; its accuracy dict names the strategy used. ``method`` None: the
+    theory's default collocation with its iteration limit (casrotor.blade.solve_budgets)."""
     if not budget_s > 0:
         raise ValueError(f"budget_s must be positive, got {budget_s!r}")
     budget = _Budget(budget_s)
-    method = default_collocation(blade.aero) if method is None else method
+    if method is None:
+        method = default_collocation(blade.aero, max_iter=default_max_iter(blade.aero))
+    escalated = (_with_wall_limit(replace(method, max_iter=int(escalated_max_iter)), budget_s)
+                 if isinstance(method, Collocation) and escalated_max_iter > method.max_iter else None)
     # the other periodic method, same iteration budget (collocation on the theory's default mesh)
     other = _with_wall_limit(method.counterpart(default_collocation(blade.aero)), budget_s)
+    direct = _with_wall_limit(method, DIRECT_SHARE * budget_s)
     method = _with_wall_limit(method, budget_s)
     tried = []
 
@@ -147,9 +168,10 @@ def robust_point(rotor, op: OperatingPoint, blade: BladeSpec = BladeSpec(), meth
         return run
 
     ladder = [
-        ("direct", lambda: solve(op, method, guess)),
+        ("direct", lambda: solve(op, direct, guess)),
         (f"continuation in mu from 0 ({homotopy_steps} steps)", march("mu", 0.0, op.mu)),
         (f"continuation in theta0 from 0 ({homotopy_steps} steps)", march("theta0", 0.0, op.theta0)),
+    ] + ([(f"direct with {escalated.max_iter} iterations", lambda: solve(op, escalated, guess))] if escalated else []) + [
         (f"other method ({other.name})", lambda: solve(op, other)),
     ]
     point = (f"mu = {op.mu:.3f}, theta0 = {math.degrees(op.theta0):.2f} deg, "

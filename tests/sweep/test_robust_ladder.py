@@ -32,18 +32,34 @@ def test_point_failing_cold_converges_through_the_ladder():
 
 
 def test_impossible_point_fails_with_a_clear_error():
+    # escalated to 2 iterations only: still fewer than the cold solve's 6
     with pytest.raises(ConvergenceError) as info:
-        robust_point(ROTOR, OP, method=Collocation(max_iter=1, intervals=12, degree=2), homotopy_steps=2)
+        robust_point(ROTOR, OP, method=Collocation(max_iter=1, intervals=12, degree=2), homotopy_steps=2,
+                     escalated_max_iter=2)
     message = str(info.value)
     assert "mu = 0.550, theta0 = 6.00 deg, alpha_s = 16.00 deg" in message
-    for strategy in ("direct", "continuation in mu", "continuation in theta0", "other method"):
+    for strategy in ("direct", "continuation in mu", "continuation in theta0", "direct with 2 iterations",
+                     "other method"):
         assert strategy in message
+
+
+def test_the_ladder_escalates_the_iteration_limit_where_that_makes_it_converge():
+    """With 1 iteration every continuation step fails (hover alone needs 4); the rung that
+    raises the limit (to the default 200) converges the cold solve, to the direct damping."""
+    mesh = dict(intervals=12, degree=2)
+    log = []
+    res = robust_point(ROTOR, OP, method=Collocation(max_iter=1, **mesh), homotopy_steps=2, log=log)
+    assert res.accuracy["strategy"] == "direct with 200 iterations"
+    assert [line.split(":")[0] for line in log[:3]] == ["direct", "continuation in mu from 0 (2 steps)",
+                                                        "continuation in theta0 from 0 (2 steps)"]
+    direct = stability_point(ROTOR, OP, method=Collocation(**mesh))
+    assert res.lag_mode.damping_per_s == pytest.approx(direct.lag_mode.damping_per_s, abs=1e-8)
 
 
 def test_the_ladder_stops_when_its_time_budget_is_spent(monkeypatch):
     """Every rung fails after 0.2 s (a stand-in solve); with a 0.5 s budget the ladder stops
     before the last rungs and says so, and each collocation solve carries IPOPT's
-    max_wall_time equal to the budget."""
+    max_wall_time (a third of the budget for the direct rung, the budget for the others)."""
     import time
 
     from casrotor.sweep import robust
@@ -61,7 +77,9 @@ def test_the_ladder_stops_when_its_time_budget_is_spent(monkeypatch):
         robust_point(ROTOR, OP, method=Collocation(intervals=12, degree=2), budget_s=0.5)
     # at most the solves started before 0.5 s, each 0.2 s (plus scheduling on a loaded machine)
     assert 2 <= len(seen) <= 3 and time.perf_counter() - start < 5.0
-    assert all(m.ipopt["ipopt.max_wall_time"] == 0.5 for m in seen)
+    # the cold direct rung gets a third of the budget, the others all of it
+    assert seen[0].ipopt["ipopt.max_wall_time"] == pytest.approx(robust.DIRECT_SHARE * 0.5)
+    assert all(m.ipopt["ipopt.max_wall_time"] == 0.5 for m in seen[1:])
     assert "direct: stand-in failure" in str(info.value)
 
 
