@@ -75,127 +75,30 @@ the theory from a numeric or CasADi-symbolic vector (COEFFICIENT_NAMES order by 
 from __future__ import annotations
 
 import math
-import re
-import tomllib
-from dataclasses import dataclass, replace
-from pathlib import Path
+from dataclasses import dataclass
 
 import casadi as ca
 import numpy as np
 
+from casrotor.aero.bl_coefficients import (COEFFICIENT_BOUNDS, COEFFICIENT_NAMES, BeddoesLeishmanCoefficients,
+                                           load_coefficients, models_folder)
 from casrotor.aero.quasisteady import StallDeficits, linear_coefficients_for
 from casrotor.aero.section import U_EPS, LinearCoefficients, SectionKinematics
-from casrotor.errors import InputError
+
+# The coefficient side lives in casrotor.aero.bl_coefficients; re-exported so that
+# ``casrotor.aero.beddoes_leishman`` stays the one import of the theory.
+__all__ = ["COEFFICIENT_BOUNDS", "COEFFICIENT_NAMES", "STATE_NAMES", "BeddoesLeishmanCoefficients",
+           "BeddoesLeishmanStall", "beddoes_leishman_for_rotor", "load_coefficients", "models_folder",
+           "separation_drag", "smooth_clip01", "theory_from_vector"]
 
 STATE_NAMES = ("z_1", "z_2", "p", "x_4")
 
-# Decision variables of an identification, in vector order; file keys in [table].key form.
-COEFFICIENT_NAMES = ("A1", "A2", "b1", "b2", "T_p", "T_f", "K_1")
-_FILE_KEYS = {"indicial": ("A1", "A2", "b1", "b2"), "time_constants": ("T_p", "T_f"), "moment": ("K_1",)}
-# Physical bounds (inclusive, for an NLP): Wagner amplitudes in (0, 1) with A1 + A2 < 1 so that
-# the impulsive part 1 - A1 - A2 stays positive; decay rates and time constants > 0; K_1 a
-# centre-of-pressure shift of at most half a chord (LB's K_1 for NACA 0012 is of order -0.1).
-COEFFICIENT_BOUNDS = {"A1": (1e-3, 0.999), "A2": (1e-3, 0.999), "b1": (1e-3, 5.0), "b2": (1e-3, 5.0),
-                      "T_p": (0.05, 50.0), "T_f": (0.05, 50.0), "K_1": (-0.5, 0.5)}
 
 # Regularisation constants (numerics, not aerodynamics; docs/theory/beddoes_leishman.md):
 EPS_RATIO = 0.05   # [-] lift-coefficient scale below which C_zl counts as zero in r (|alpha - alpha0| < ~0.5 deg)
 EPS_SIDE = 0.3     # [-] the same near +-90 deg (changes r by < 0.3 % for |alpha| <= 10 deg)
 CLIP_ROUNDING = 0.02  # [-] rounding d of the smooth clip S (f = 0.985 on the attached plateau r = 1)
 ROOT_ROUNDING = 0.01  # [-] d_h of sqrt(f) ~ (f^2 + d_h^2)^(1/4) in the separation drag
-
-
-@dataclass(frozen=True)
-class BeddoesLeishmanCoefficients:
-    """One coefficient set (see models/beddoes_leishman/*.toml for values and provenance).
-
-    A1, A2 [-], b1, b2 [-]: indicial (Wagner) approximation phi(s) = 1 - A1 e^{-b1 s} - A2 e^{-b2 s},
-    s = U t / b the distance travelled in semichords. T_p [-]: pressure-lag time constant, T_f [-]:
-    separation-point time constant, both in units of b/U (HGM's T_u). K_1 [-]: centre-of-pressure
-    shift per unit of separation (1 - f) in chords, positive forward (LB's K_1; nose-down if < 0).
-    Fields may be CasADi expressions (identification); ``source``/``path`` are provenance only.
-    """
-
-    A1: object
-    A2: object
-    b1: object
-    b2: object
-    T_p: object
-    T_f: object
-    K_1: object
-    source: str = ""
-    path: str = ""
-
-    def vector(self, names=COEFFICIENT_NAMES) -> np.ndarray:
-        """Numeric values in ``names`` order (the inverse of ``with_vector``)."""
-        return np.array([float(getattr(self, n)) for n in names])
-
-    def with_vector(self, values, names=COEFFICIENT_NAMES) -> "BeddoesLeishmanCoefficients":
-        """A copy with ``names`` replaced by ``values`` (numbers or CasADi entries)."""
-        return replace(self, **_assign(values, names))
-
-    def theodorsen_approximation(self, k):
-        """C_J(k) = 1 - A1 i k/(i k + b1) - A2 i k/(i k + b2) at reduced frequency k = omega b / U."""
-        ik = 1j * np.asarray(k, float)
-        return 1.0 - float(self.A1) * ik / (ik + float(self.b1)) - float(self.A2) * ik / (ik + float(self.b2))
-
-
-def _assign(values, names):
-    names = tuple(names)
-    unknown = [n for n in names if n not in COEFFICIENT_NAMES]
-    if unknown:
-        raise ValueError(f"unknown Beddoes-Leishman coefficient(s) {unknown}; known: {COEFFICIENT_NAMES}")
-    n = values.numel() if isinstance(values, (ca.SX, ca.MX, ca.DM)) else len(values)
-    if n != len(names):
-        raise ValueError(f"{n} values for {len(names)} names")
-    return {name: values[i] for i, name in enumerate(names)}
-
-
-def models_folder() -> Path:
-    from casrotor.rotor.loader import models_dir
-    return Path(str(models_dir())) / "beddoes_leishman"
-
-
-def load_coefficients(name_or_path) -> BeddoesLeishmanCoefficients:
-    """Read models/beddoes_leishman/<name>.toml (bare name) or a path; InputError naming the file
-    and the field on any defect."""
-    s = str(name_or_path)
-    path = models_folder() / f"{s}.toml" if re.fullmatch(r"[A-Za-z0-9][A-Za-z0-9_.-]*", s) \
-        and not s.endswith(".toml") else Path(s)
-    where = f"Beddoes-Leishman coefficient file {path}"
-    if not path.is_file():
-        have = ", ".join(sorted(p.stem for p in models_folder().glob("*.toml"))) or "none"
-        raise InputError(f"{where}: no such file (shipped sets: {have})")
-    try:
-        data = tomllib.loads(path.read_text(encoding="utf-8"))
-    except (OSError, UnicodeDecodeError, tomllib.TOMLDecodeError) as exc:
-        raise InputError(f"{where}: cannot read: {exc}") from None
-    allowed = {"provenance"} | set(_FILE_KEYS)
-    for key in data:
-        if key not in allowed:
-            raise InputError(f"{where}: unknown table [{key}] (allowed: {', '.join(sorted(allowed))})")
-    prov = data.get("provenance")
-    if not isinstance(prov, dict) or not isinstance(prov.get("source"), str) or not prov["source"].strip():
-        raise InputError(f"{where}: [provenance] needs a non-empty 'source' string")
-    values = {}
-    for table, keys in _FILE_KEYS.items():
-        t = data.get(table)
-        if not isinstance(t, dict):
-            raise InputError(f"{where}: missing table [{table}]")
-        for k in t:
-            if k not in keys:
-                raise InputError(f"{where}: unknown key {table}.{k} (allowed: {', '.join(keys)})")
-        for k in keys:
-            v = t.get(k)
-            if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
-                raise InputError(f"{where}: {table}.{k} must be a finite number, got {v!r}")
-            lo, hi = COEFFICIENT_BOUNDS[k]
-            if not lo <= v <= hi:
-                raise InputError(f"{where}: {table}.{k} = {v} outside [{lo}, {hi}]")
-            values[k] = float(v)
-    if values["A1"] + values["A2"] >= 1.0:
-        raise InputError(f"{where}: indicial.A1 + indicial.A2 = {values['A1'] + values['A2']} must be < 1")
-    return BeddoesLeishmanCoefficients(**values, source=prov["source"], path=str(path))
 
 
 # --- smooth helpers (CasADi or numpy) --------------------------------------------------------
@@ -325,74 +228,3 @@ def beddoes_leishman_for_rotor(rotor, coefficients=None) -> BeddoesLeishmanStall
     return BeddoesLeishmanStall.create(linear_coefficients_for(rotor), rotor.airfoil.name,
                                        coefficients=coefficients or rotor.airfoil.beddoes_leishman_set,
                                        cl0=rotor.airfoil.cl0)
-
-
-# --- static estimate of K_1 and the McAlister comparison -------------------------------------
-
-def estimate_moment_k1(airfoil="naca0012", range_deg=(0.0, 25.0), linear: LinearCoefficients = None):
-    """Least-squares K_1 of C_m,s - C_m0 ~ K_1 C_l,s (1 - f) on the static table over range_deg:
-    LB's centre-of-pressure law, fitted to the *static* curves only (no dynamic data)."""
-    from casrotor.aero.oscillation import table_linear_coefficients
-    from casrotor.aero.quasisteady import smooth_airfoil
-    af = smooth_airfoil(airfoil) if isinstance(airfoil, str) else airfoil
-    lin = linear or table_linear_coefficients(af)
-    th = BeddoesLeishmanStall(BeddoesLeishmanCoefficients(0.165, 0.335, 0.0455, 0.3, 1.7, 3.0, 0.0),
-                              StallDeficits.build(af, lin))
-    al = np.radians(np.linspace(*range_deg, 101))
-    f, _ = th.separation(al)
-    x = af.cl.numeric(al) * (1.0 - f)
-    y = af.cm.numeric(al) - lin.cm0
-    return float(np.dot(x, y) / np.dot(x, x))
-
-
-MCALISTER_FRAMES = (10221, 10208, 9213, 14219, 9208)
-
-
-def mcalister_table(frames=MCALISTER_FRAMES, theories=("quasisteady", "dynamic-stall", "beddoes-leishman"),
-                    newton_tol=1e-8):
-    """Rows (frame, theory, coefficient, rms, max |err|, model peak, measured peak) of each
-    theory's periodic loop against the McAlister et al. (1982) points, errors on each point's
-    own stroke (casrotor.aero.oscillation.loop_errors). Peak: max for cl and cd, min for cm.
-    Setup as tests/validation/test_mcalister_loops.py (NACA 0012 table, Prandtl-Glauert at the
-    frame's Mach, refined-linear constants from the table). A theory whose Newton iteration
-    fails gets a row with NaN and the error text."""
-    from casrotor.aero.onera import OneraDynamicStall
-    from casrotor.aero.oscillation import (Oscillation, loop_errors, mcalister_frame, mcalister_points,
-                                           periodic_loop, table_linear_coefficients)
-    from casrotor.aero.quasisteady import QuasisteadyStall, smooth_airfoil
-    from casrotor.errors import ConvergenceError
-    classes = {"quasisteady": QuasisteadyStall, "dynamic-stall": OneraDynamicStall,
-               "beddoes-leishman": BeddoesLeishmanStall}
-    rows = []
-    for frame in frames:
-        fr = mcalister_frame(frame)
-        af = smooth_airfoil("naca0012").with_mach(fr["mach"])
-        lin = table_linear_coefficients(af)
-        osc = Oscillation(fr["mean_deg"], fr["amplitude_deg"], fr["k"])
-        for name in theories:
-            th = classes[name].create(lin, af)
-            try:
-                loop = periodic_loop(th, osc, tol=newton_tol)
-            except ConvergenceError as exc:
-                rows.extend((frame, name, c, math.nan, math.nan, math.nan, math.nan, str(exc))
-                            for c in ("cl", "cd", "cm"))
-                continue
-            for c in ("cl", "cd", "cm"):
-                a, v = mcalister_points(frame, c)
-                e = loop_errors(loop, a, v, coefficient=c)
-                model = getattr(loop, c)
-                peak = (model.min(), v.min()) if c == "cm" else (model.max(), v.max())
-                rows.append((frame, name, c, float(np.sqrt(np.mean(e ** 2))), float(np.max(np.abs(e))),
-                             float(peak[0]), float(peak[1]), ""))
-    return rows
-
-
-def _print_table(rows):
-    print("| frame | theory | coef | rms | max err | model peak | measured peak |")
-    print("|---|---|---|---|---|---|---|")
-    for fr, th, c, rms, emax, pm, pd, note in rows:
-        print(f"| {fr} | {th} | {c} | {rms:.3f} | {emax:.3f} | {pm:.3f} | {pd:.3f} |" + (f" {note}" if note else ""))
-
-
-if __name__ == "__main__":  # python -m casrotor.aero.beddoes_leishman
-    _print_table(mcalister_table())

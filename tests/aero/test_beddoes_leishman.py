@@ -30,7 +30,8 @@ import pytest
 from scipy.special import hankel2
 
 from casrotor.aero.beddoes_leishman import (COEFFICIENT_NAMES, BeddoesLeishmanStall, load_coefficients,
-                                            mcalister_table, theory_from_vector)
+                                            theory_from_vector)
+from casrotor.aero.bl_mcalister import mcalister_table
 from casrotor.aero.oscillation import (Oscillation, coefficients, loop_errors, mcalister_frame,
                                        mcalister_points, periodic_loop, table_linear_coefficients)
 from casrotor.aero.quasisteady import QuasisteadyStall, smooth_airfoil
