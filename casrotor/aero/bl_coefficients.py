@@ -21,8 +21,8 @@ import numpy as np
 
 from casrotor.errors import InputError
 
-__all__ = ["COEFFICIENT_BOUNDS", "COEFFICIENT_NAMES", "BeddoesLeishmanCoefficients", "load_coefficients",
-           "models_folder"]
+__all__ = ["COEFFICIENT_BOUNDS", "COEFFICIENT_NAMES", "BeddoesLeishmanCoefficients", "coefficients_toml",
+           "load_coefficients", "models_folder"]
 
 # Decision variables of an identification, in vector order; file keys in [table].key form.
 COEFFICIENT_NAMES = ("A1", "A2", "b1", "b2", "T_p", "T_f", "K_1")
@@ -124,3 +124,14 @@ def load_coefficients(name_or_path) -> BeddoesLeishmanCoefficients:
     if values["A1"] + values["A2"] >= 1.0:
         raise InputError(f"{where}: indicial.A1 + indicial.A2 = {values['A1'] + values['A2']} must be < 1")
     return BeddoesLeishmanCoefficients(**values, source=prov["source"], path=str(path))
+
+
+def coefficients_toml(coeffs: BeddoesLeishmanCoefficients, provenance: str) -> str:
+    """TOML text of a coefficient set, readable by load_coefficients. ``provenance``: the header
+    comments and [provenance] tables (for a fit: casrotor.aero.fit_data.provenance_toml)."""
+    lines = [provenance.rstrip(), ""]
+    for table, keys in _FILE_KEYS.items():
+        lines.append(f"[{table}]")
+        lines += [f"{k} = {float(getattr(coeffs, k)):.6g}" for k in keys]
+        lines.append("")
+    return "\n".join(lines)

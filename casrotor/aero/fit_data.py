@@ -25,7 +25,7 @@ from casrotor.aero.oscillation import (COEFFICIENTS, Oscillation, digitised_upst
 
 __all__ = ["COUPLINGS", "DAMPING_PAIRS", "DEFAULT_FREE", "DEFAULT_PRIOR", "DEFAULT_WEIGHTS", "DEGREE", "FrameData",
            "LINEAR_LAWS_FREE", "PARAMETERS", "ZETA_MIN", "coefficients_toml", "get_parameter",
-           "stroke_phase", "with_parameters"]
+           "provenance_toml", "stroke_phase", "with_parameters"]
 
 DEFAULT_WEIGHTS = {"cl": 1.0, "cd": 1.0, "cm": 4.0}
 DEFAULT_PRIOR = 1e-4
@@ -151,14 +151,14 @@ def _law_list(law: Law):
     return "[" + ", ".join(_fmt(x) for x in c) + "]"
 
 
-def coefficients_toml(result, header="", source="", extra_provenance=None) -> str:
-    """TOML text of the identified set (``result``: an identification.FitResult), readable by
-    onera.load_onera_coefficients, with its provenance: frames, weights, prior, mesh, IPOPT
-    outcome and residuals per frame."""
-    c = result.coefficients
+def provenance_toml(result, header="", source="", extra_provenance=None) -> str:
+    """The header comments and the [provenance] tables of an identified coefficient file
+    (``result``: an identification.FitResult of any theory family): frames, weights, prior, mesh,
+    IPOPT outcome and residuals per frame."""
     pb = result.problem
     lines = [f"# {line}" if line else "#" for line in header.splitlines()]
     lines += ["", "[provenance]", f'source = """{source}"""']
+    lines.append(f'theory = "{pb.family.theory_name}"')
     lines.append("frames_fitted = [" + ", ".join(f'"{b.data.label}"' for b in pb.blocks) + "]")
     for k, v in (extra_provenance or {}).items():
         lines.append(f"{k} = {v}")
@@ -176,6 +176,14 @@ def coefficients_toml(result, header="", source="", extra_provenance=None) -> st
     for f, e in result.errors.items():
         lines.append(f'"{f}" = {{ ' + ", ".join(f"{k}_rms = {_fmt(v[0])}, {k}_max = {_fmt(v[1])}"
                                              for k, v in e.items()) + " }")
+    return "\n".join(lines)
+
+
+def coefficients_toml(result, header="", source="", extra_provenance=None) -> str:
+    """TOML text of an identified ONERA set (``result``: an identification.FitResult), readable by
+    onera.load_onera_coefficients, with its provenance (provenance_toml)."""
+    c = result.coefficients
+    lines = [provenance_toml(result, header, source, extra_provenance)]
     lines += ["", "[attached]", f"lambda = {_fmt(c.lam)}", f"delta_over_a = {_fmt(c.delta_over_a)}",
               "", "[lift]", f"a = {_law_list(c.lift_a)}", f"sqrt_r = {_law_list(c.lift_sqrt_r)}",
               f"e = {_law_list(c.lift_e)}", f'e_form = "{c.e_form}"',

@@ -1,7 +1,11 @@
-"""Identification of ONERA coefficients from measured loops: one periodic optimal-control NLP.
+"""Identification of dynamic-stall coefficients from measured loops: one periodic optimal-control NLP.
+
+The theory is a parameter (casrotor.aero.fit_theories: ``onera``, casrotor.aero.onera, or
+``beddoes-leishman``, casrotor.aero.beddoes_leishman); the text below is written for ONERA, the
+first family, and holds for both with the family's states, parameters and constraints.
 
 Each measured frame (alpha = mean + amp sin(k tau), Mach M) is a periodic orbit of the section
-model of casrotor.aero.onera under the prescribed pitch motion of casrotor.aero.oscillation
+model under the prescribed pitch motion of casrotor.aero.oscillation
 (tau = V t / b, period T = 2 pi / k). All frames are posed together as ONE nonlinear program
 (docs/theory/dynamic_stall_fit.md):
 
@@ -31,8 +35,10 @@ model of casrotor.aero.onera under the prescribed pitch motion of casrotor.aero.
 
 Derivatives are exact (CasADi AD of the spline-based right-hand side, exact Hessian in
 IPOPT). For fixed p the ONERA states enter the equations linearly, so the collocation system
-is linear in X: the initial guess (and solve_states) is one sparse solve, and the reduced
-objective J(p) and its adjoint gradient are available for checks and standard errors.
+is linear in X: the initial guess (and solve_states) is one sparse solve; for Beddoes-Leishman
+it is block-triangular (fit_theories), and solve_states is a Newton loop on the same sparse
+Jacobian (two to three steps). The reduced objective J(p) and its adjoint gradient are
+available for checks and standard errors.
 """
 
 from __future__ import annotations
@@ -50,14 +56,14 @@ from casrotor.errors import InputError
 from casrotor.aero.fit_data import (COUPLINGS, DAMPING_PAIRS, DEFAULT_FREE, DEFAULT_PRIOR, DEFAULT_WEIGHTS, DEGREE,
                                     LINEAR_LAWS_FREE, PARAMETERS, ZETA_MIN, FrameData, coefficients_toml,
                                     get_parameter, stroke_phase, with_parameters)
-from casrotor.aero.onera import OneraCoefficients, OneraDynamicStall, load_onera_coefficients
+from casrotor.aero.fit_theories import FAMILIES, family as fit_family
 from casrotor.aero.oscillation import COEFFICIENTS, coefficients, kinematics, table_linear_coefficients
 from casrotor.aero.quasisteady import StallDeficits, smooth_airfoil
 
 # The frame data, parameter table and coefficient file live in casrotor.aero.fit_data; they are
 # re-exported so ``casrotor.aero.identification`` stays the one import of the fit.
-__all__ = ["COUPLINGS", "DAMPING_PAIRS", "DEFAULT_FREE", "DEFAULT_PRIOR", "DEFAULT_WEIGHTS", "DEGREE", "FitProblem",
-           "FitResult", "FrameData", "LINEAR_LAWS_FREE", "PARAMETERS", "ZETA_MIN", "coefficients_toml",
+__all__ = ["COUPLINGS", "DAMPING_PAIRS", "DEFAULT_FREE", "DEFAULT_PRIOR", "DEFAULT_WEIGHTS", "DEGREE", "FAMILIES",
+           "FitProblem", "FitResult", "FrameData", "LINEAR_LAWS_FREE", "PARAMETERS", "ZETA_MIN", "coefficients_toml",
            "get_parameter", "identify", "stroke_phase", "with_parameters"]
 
 
@@ -98,30 +104,33 @@ class _FrameBlock:
 class FitProblem:
     """The NLP of the module docstring, built once; identify() solves it."""
 
-    def __init__(self, frames, base="naca0012", free=DEFAULT_FREE, airfoil="naca0012",
+    def __init__(self, frames, base="naca0012", free=None, airfoil="naca0012",
                  weights=None, prior_weight=DEFAULT_PRIOR, max_step=1.0, min_intervals=48,
-                 prior=None):
-        """frames: FrameData list; base: literature OneraCoefficients (or file/name) giving the
-        fixed parameters, the start and the prior; free: parameter names (PARAMETERS);
+                 prior=None, theory="onera"):
+        """frames: FrameData list; theory: a name in fit_theories.FAMILIES (or a family object);
+        base: literature coefficients of that theory (or file/name) giving the fixed parameters,
+        the start and the prior; free: parameter names (default: the family's default_free);
         max_step: largest collocation interval [tau units, semichords travelled];
         prior: {name: value} overriding the pull targets (default: the base values)."""
-        self.base = base if isinstance(base, OneraCoefficients) else load_onera_coefficients(base)
-        self.free = tuple(free)
-        for n in self.free:
-            if n not in PARAMETERS:
-                raise InputError(f"identification: unknown parameter {n!r} (known: {', '.join(PARAMETERS)})")
+        self.family = fit_family(theory)
+        self.base = self.family.load(base)
+        self.free = tuple(self.family.default_free if free is None else free)
+        if not self.free:
+            raise InputError("identification: no free parameter")
+        bounds = [self.family.bounds(n) for n in self.free]
+        self.n_states = self.family.n_states
         self.frames = list(frames)
         if not self.frames:
             raise InputError("identification: no frames given")
         self.airfoil = airfoil
         self.weights = dict(DEFAULT_WEIGHTS, **(weights or {}))
         self.prior_weight = float(prior_weight)
-        self.p0 = np.array([get_parameter(self.base, n) for n in self.free])
+        self.p0 = np.array([self.family.get(self.base, n) for n in self.free])
         prior = prior or {}
         self.p_prior = np.array([prior.get(n, v) for n, v in zip(self.free, self.p0)])
         self.p_scale = np.maximum(np.abs(self.p_prior), 0.1)
-        self.lbp = np.array([PARAMETERS[n][2] for n in self.free])
-        self.ubp = np.array([PARAMETERS[n][3] for n in self.free])
+        self.lbp = np.array([lo for lo, _ in bounds])
+        self.ubp = np.array([hi for _, hi in bounds])
         self.p0 = np.clip(self.p0, self.lbp, self.ubp)
         self.nodes, self.cmat, self.polys = _radau()
         self.blocks = [self._block(f, max_step, min_intervals) for f in self.frames]
@@ -178,8 +187,8 @@ class FitProblem:
         af = smooth_airfoil(self.airfoil).with_mach(fd.mach)
         deficits = StallDeficits.build(af, table_linear_coefficients(af))
         p = ca.SX.sym("p", len(self.free))
-        theory = OneraDynamicStall(with_parameters(self.base, self.free, ca.vertsplit(p)), deficits)
-        y, tau = ca.SX.sym("y", 7), ca.SX.sym("tau")
+        theory = self.family.theory(self.family.with_values(self.base, self.free, ca.vertsplit(p)), deficits)
+        y, tau = ca.SX.sym("y", self.n_states), ca.SX.sym("tau")
         kin = kinematics(tau, osc)
         tag = "frame" + "".join(ch if ch.isalnum() else "x" for ch in fd.label)
         f_fun = ca.Function(f"f_{tag}", [y, tau, p], [theory.state_derivative(y, kin)])
@@ -196,10 +205,10 @@ class FitProblem:
         offset = npar
         for b in self.blocks:
             nd = b.n_intervals * DEGREE
-            x = ca.MX.sym(f"X{len(xs)}", 7, nd)
+            x = ca.MX.sym(f"X{len(xs)}", self.n_states, nd)
             xs.append(ca.vec(x))
-            self.state_slices.append(slice(offset, offset + 7 * nd))
-            offset += 7 * nd
+            self.state_slices.append(slice(offset, offset + self.n_states * nd))
+            offset += self.n_states * nd
             fx = b.f_fun.map(nd)(x, ca.DM(b.taus).T, p)
             gs.append(ca.vec(ca.mtimes(x, ca.DM(b.dmat)) - b.h * fx))
             ym = ca.mtimes(x, ca.DM(b.interp))
@@ -213,14 +222,8 @@ class FitProblem:
         self.residual_fun = ca.Function("residuals", [w], [r])
         obj = ca.sumsqr(r) + ca.sumsqr(prior)
         g = ca.vertcat(*gs)
-        # no-ringing constraints of DAMPING_PAIRS, on free or fixed members
-        pv = {n: p[i] for i, n in enumerate(self.free)}
-        ineq = []
-        for na, nr in DAMPING_PAIRS:
-            if na in pv or nr in pv:
-                va = pv.get(na, get_parameter(self.base, na))
-                vr = pv.get(nr, get_parameter(self.base, nr))
-                ineq.append(va - 2.0 * ZETA_MIN * vr)
+        # the family's inequalities (ONERA: no ringing of DAMPING_PAIRS; B-L: A1 + A2 < 1), >= 0
+        ineq = self.family.inequalities({n: p[i] for i, n in enumerate(self.free)}, self.base)
         self.n_ineq = len(ineq)
         self.nlp = {"x": w, "f": obj, "g": ca.vertcat(g, *ineq)}
         self.f_fun = ca.Function("f", [w], [obj])
@@ -239,20 +242,30 @@ class FitProblem:
         return w
 
     def states_of(self, w):
-        return [np.asarray(w[sl]).reshape((7, -1), order="F") for sl in self.state_slices]
+        return [np.asarray(w[sl]).reshape((self.n_states, -1), order="F") for sl in self.state_slices]
 
-    def solve_states(self, p):
-        """Full vector with the periodic collocation states for parameters p (one sparse linear
-        solve: the states enter linearly), plus the factorised state Jacobian."""
+    def solve_states(self, p, tol=1e-11, max_newton=12):
+        """Full vector with the periodic collocation states for parameters p, plus the factorised
+        state Jacobian at them. Newton on the collocation equations from zero states: one step is
+        exact when the states enter linearly (ONERA); B-L's block-triangular system takes two or
+        three. tol: max |g| [state units per interval]; far below the collocation error (~1e-4)."""
         w = self.pack(p)
-        g0 = np.array(self.g_fun(w)).ravel()
-        jac = _to_scipy(self.jac_g_fun(w))
         npar = len(self.free)
-        jx = jac[:, npar:].tocsc()
-        lu = spla.splu(jx)
-        w[npar:] = -lu.solve(g0)
-        # d g / d p depends on the states (products p x X): re-evaluate at the solution
-        return w, lu, _to_scipy(self.jac_g_fun(w))
+        for _ in range(max_newton):
+            jac = _to_scipy(self.jac_g_fun(w))
+            lu = spla.splu(jac[:, npar:].tocsc())
+            w[npar:] -= lu.solve(np.array(self.g_fun(w)).ravel())
+            if self.family.linear_in_states:
+                break
+            if np.max(np.abs(np.array(self.g_fun(w)).ravel())) < tol:
+                break
+        else:
+            from casrotor.errors import ConvergenceError
+            raise ConvergenceError(f"identification: periodic states not found for p = {p} "
+                                   f"(Newton, {max_newton} steps)")
+        jac = _to_scipy(self.jac_g_fun(w))
+        # the state Jacobian and d g / d p at the solution (products p x X change with X)
+        return w, spla.splu(jac[:, npar:].tocsc()), jac
 
     def reduced_objective(self, p):
         """J(p) = objective at the periodic states of p (the NLP with the constraints eliminated)."""
@@ -301,7 +314,7 @@ def _to_scipy(m):
 class FitResult:
     """Identified coefficients and the fit's provenance."""
 
-    coefficients: OneraCoefficients
+    coefficients: object        # the family's coefficient object (OneraCoefficients, ...)
     names: tuple
     values: np.ndarray
     start: np.ndarray
@@ -340,7 +353,7 @@ def identify(problem: FitProblem, verbose=False, max_iter=300, tol=1e-8) -> FitR
     lbx[:npar], ubx[:npar] = problem.lbp, problem.ubp
     opts = {"ipopt.print_level": 5 if verbose else 0, "print_time": False,
             "ipopt.max_iter": int(max_iter), "ipopt.tol": tol, "ipopt.sb": "yes", "expand": True}
-    solver = ca.nlpsol("onera_fit", "ipopt", problem.nlp, opts)
+    solver = ca.nlpsol("dynamic_stall_fit", "ipopt", problem.nlp, opts)
     n_eq = problem.nlp["g"].shape[0] - problem.n_ineq
     lbg = np.concatenate([np.zeros(n_eq), np.zeros(problem.n_ineq)])
     ubg = np.concatenate([np.zeros(n_eq), np.full(problem.n_ineq, np.inf)])
@@ -366,7 +379,7 @@ def identify(problem: FitProblem, verbose=False, max_iter=300, tol=1e-8) -> FitR
         std[live] = np.sqrt(np.maximum(np.diag(cov), 0.0))
     except np.linalg.LinAlgError:
         pass
-    coeffs = with_parameters(problem.base, problem.free, [float(v) for v in p_hat])
+    coeffs = problem.family.with_values(problem.base, problem.free, [float(v) for v in p_hat])
     return FitResult(coeffs, problem.free, p_hat, problem.p0.copy(), problem.p_prior.copy(), std,
                      float(sol["f"]), status, int(stats.get("iter_count", -1)), seconds,
                      problem.frame_errors(w), start_errors, problem)

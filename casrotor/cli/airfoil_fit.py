@@ -1,6 +1,8 @@
-"""``casrotor airfoil-fit``: identify ONERA coefficients from McAlister loops (one IPOPT NLP).
+"""``casrotor airfoil-fit``: identify dynamic-stall coefficients from McAlister loops (one IPOPT NLP).
 
     casrotor airfoil-fit --frames 14219,8222,10108 --out models/onera/naca0012_identified.toml
+    casrotor airfoil-fit --theory beddoes-leishman --frames 14219,8222,10108 \
+        --out models/beddoes_leishman/naca0012_identified.toml
 
 The frames' loops are periodic orbits of the section model under their pitch oscillation;
 collocation of every frame, periodicity and the coefficients are solved together by IPOPT
@@ -19,13 +21,17 @@ from casrotor.errors import InputError
 
 def register(subparsers):
     """Add the ``airfoil-fit`` subcommand to an argparse subparsers object."""
-    p = subparsers.add_parser("airfoil-fit", help="identify ONERA dynamic-stall coefficients from measured loops")
+    p = subparsers.add_parser("airfoil-fit", help="identify dynamic-stall coefficients (ONERA or "
+                              "Beddoes-Leishman) from measured loops")
     p.add_argument("--frames", required=True, help="comma-separated McAlister frame numbers to fit")
+    p.add_argument("--theory", default="onera", choices=("onera", "beddoes-leishman"),
+                   help="theory whose coefficients are identified (default: onera)")
     p.add_argument("--airfoil", default="naca0012", help="static table the model uses (models/airfoils)")
     p.add_argument("--base", default="naca0012", help="literature coefficient set: start, prior and "
-                   "fixed values (name in models/onera or path)")
-    p.add_argument("--free", default="default", help="'default' (all stalled-part laws to dCz^4), "
-                   "'linear-laws' (to dCz^2) or a comma-separated list of parameter names")
+                   "fixed values (name in models/onera or models/beddoes_leishman, or a path)")
+    p.add_argument("--free", default="default", help="'default' (ONERA: all stalled-part laws to dCz^4; "
+                   "Beddoes-Leishman: T_p,T_f,K_1), 'linear-laws' (ONERA, to dCz^2) or a comma-separated "
+                   "list of parameter names")
     p.add_argument("--weights", default="cl=1,cd=1,cm=4", help="weights per coefficient, e.g. cl=1,cd=1,cm=4")
     p.add_argument("--prior-weight", type=argtypes.finite, default=None, help="pull toward the base set (default: 1e-4)")
     p.add_argument("--max-step", type=argtypes.finite, default=1.0, help="largest collocation interval [semichords]")
@@ -67,9 +73,10 @@ def run(args) -> int:
     frames = parse_frames(args.frames)
     if args.out is not None:        # before the fit: a result must not be computed and then lost to its path
         paths.output_file(args.out, "--out", suffixes=(".toml",))
+    fam = idf.FAMILIES[args.theory]
     if args.free == "default":
-        free = idf.DEFAULT_FREE
-    elif args.free == "linear-laws":
+        free = fam.default_free
+    elif args.free == "linear-laws" and args.theory == "onera":
         free = idf.LINEAR_LAWS_FREE
     else:
         free = tuple(s.strip() for s in args.free.split(",") if s.strip())
@@ -80,17 +87,18 @@ def run(args) -> int:
         raise InputError("airfoil-fit: need --prior-weight >= 0 and --max-step > 0")
     with paths.os_errors_refused("airfoil-fit: --airfoil or --base"):
         data = [idf.FrameData.from_mcalister(f) for f in frames]
-        problem = idf.FitProblem(data, base=args.base, free=free, airfoil=args.airfoil,
+        problem = idf.FitProblem(data, base=args.base, free=free, airfoil=args.airfoil, theory=args.theory,
                                  weights=parse_weights(args.weights), prior_weight=prior, max_step=args.max_step)
     result = idf.identify(problem, verbose=args.verbose)
     print(result.summary())
     if args.out:
         held = sorted(set(mcalister_frames()) - set(frames))
-        text = idf.coefficients_toml(
+        label = "ONERA" if args.theory == "onera" else "Beddoes-Leishman-type (HGM)"
+        text = fam.toml(
             result,
-            header=(f"ONERA coefficients for {args.airfoil.upper()} IDENTIFIED by casrotor airfoil-fit\n"
+            header=(f"{label} coefficients for {args.airfoil.upper()} IDENTIFIED by casrotor airfoil-fit\n"
                     "(periodic least squares, casrotor/aero/identification.py, docs/theory/dynamic_stall_fit.md).\n"
-                    f"Command: casrotor airfoil-fit --frames {args.frames}"
+                    f"Command: casrotor airfoil-fit --theory {args.theory} --frames {args.frames}"
                     f" --airfoil {args.airfoil} --base {args.base} --free {args.free} --weights {args.weights}"
                     + (f" --prior-weight {args.prior_weight:g}" if args.prior_weight is not None else "")
                     + (f" --max-step {args.max_step:g}" if args.max_step != 1.0 else "")
@@ -100,13 +108,13 @@ def run(args) -> int:
             source=(f"Identified from McAlister, Pucci, McCroskey & Carr (1982), NASA TM-84245, NACA 0012 "
                     f"frames {', '.join(map(str, frames))} (models/airfoils/mcalister1982_naca0012_*.csv), "
                     f"static table models/airfoils/{args.airfoil}.csv with Prandtl-Glauert at each frame's "
-                    f"Mach number; fixed parameters, start and prior from models/onera/{args.base}.toml."),
+                    f"Mach number; fixed parameters, start and prior from "
+                    f"models/{fam.models_folder}/{args.base}.toml."),
             extra_provenance={"frames_held_back": "[" + ", ".join(f'"{f}"' for f in held) + "]",
                               "airfoil_table": f'"{args.airfoil}"', "base_set": f'"{args.base}"'})
         out = Path(args.out)
         out.write_text(text, encoding="utf-8")
-        from casrotor.aero.onera import load_onera_coefficients
-        load_onera_coefficients(out)   # the file must read back
+        fam.read_back(out)   # the file must read back
         print(f"  wrote {out}")
     return 0
 
