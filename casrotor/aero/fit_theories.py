@@ -49,7 +49,7 @@ class OneraFamily:
 
     def bounds(self, name):
         if name not in fit_data.PARAMETERS:
-            raise InputError(f"identification: unknown ONERA parameter {name!r} "
+            raise InputError(f"identification: unknown parameter {name!r} of theory onera "
                              f"(known: {', '.join(fit_data.PARAMETERS)})")
         return fit_data.PARAMETERS[name][2:]
 
@@ -95,7 +95,7 @@ class BeddoesLeishmanFamily:
 
     def bounds(self, name):
         if name not in blc.COEFFICIENT_BOUNDS:
-            raise InputError(f"identification: unknown Beddoes-Leishman parameter {name!r} "
+            raise InputError(f"identification: unknown parameter {name!r} of theory beddoes-leishman "
                              f"(known: {', '.join(blc.COEFFICIENT_NAMES)})")
         return blc.COEFFICIENT_BOUNDS[name]
 
