@@ -92,6 +92,7 @@ __all__ = ["COEFFICIENT_BOUNDS", "COEFFICIENT_NAMES", "STATE_NAMES", "BeddoesLei
            "separation_drag", "smooth_clip01", "theory_from_vector"]
 
 STATE_NAMES = ("z_1", "z_2", "p", "x_4")
+VORTEX_STATE = "c_v"
 
 
 # Regularisation constants (numerics, not aerodynamics; docs/theory/beddoes_leishman.md):
@@ -99,6 +100,9 @@ EPS_RATIO = 0.05   # [-] lift-coefficient scale below which C_zl counts as zero 
 EPS_SIDE = 0.3     # [-] the same near +-90 deg (changes r by < 0.3 % for |alpha| <= 10 deg)
 CLIP_ROUNDING = 0.02  # [-] rounding d of the smooth clip S (f = 0.985 on the attached plateau r = 1)
 ROOT_ROUNDING = 0.01  # [-] d_h of sqrt(f) ~ (f^2 + d_h^2)^(1/4) in the separation drag
+# [-] width of the smooth positive part of the vortex feed, per unit of nu = U/b: feeds below
+# ~1e-3 lift per semichord travelled are rounded (the deep-stall feed is of order 0.1)
+VORTEX_FEED_SCALE = 1e-3
 
 
 # --- smooth helpers (CasADi or numpy) --------------------------------------------------------
@@ -130,8 +134,15 @@ class BeddoesLeishmanStall:
     coefficients: BeddoesLeishmanCoefficients
     deficits: StallDeficits
     name: str = "beddoes-leishman"
-    n_states: int = 4
-    state_names: tuple = STATE_NAMES
+
+    @property
+    def n_states(self) -> int:
+        """4 (HGM), 5 with the vortex state."""
+        return len(self.state_names)
+
+    @property
+    def state_names(self) -> tuple:
+        return STATE_NAMES + ((VORTEX_STATE,) if self.coefficients.vortex else ())
 
     @classmethod
     def create(cls, linear: LinearCoefficients, airfoil, coefficients=None, cl0=None):
@@ -178,7 +189,15 @@ class BeddoesLeishmanStall:
         p_dot = nu / c.T_p * (q_e + math.pi / lin.lift_slope * kin.b * kin.eps_dot - y[2])
         f_f, _ = self.separation(ca.atan2(y[2], kin.ux))
         x4_dot = nu / c.T_f * (f_f - y[3])
-        return ca.vertcat(z1_dot, z2_dot, p_dot, x4_dot)
+        if not c.vortex:
+            return ca.vertcat(z1_dot, z2_dot, p_dot, x4_dot)
+        # vortex feed: the rate at which the advancing separation takes lift off the attached
+        # value, -D(alpha_E) x_4', only while positive (smooth positive part, exact 0 at 0)
+        _, big_d = self.separation(ca.atan2(q_e, kin.ux))
+        feed = -big_d * x4_dot
+        feed_pos = feed * 0.5 * (1.0 + ca.tanh(feed / (VORTEX_FEED_SCALE * nu)))
+        cv_dot = c.K_v * feed_pos - nu / c.T_v * y[4]
+        return ca.vertcat(z1_dot, z2_dot, p_dot, x4_dot, cv_dot)
 
     def circulations(self, y, kin: SectionKinematics):
         d, lin, c = self.deficits, self.deficits.linear, self.coefficients
@@ -196,6 +215,12 @@ class BeddoesLeishmanStall:
                    - u * dcd * (separation_drag(f_e) - separation_drag(x4)))
         gamma_m = (u * (lin.cm0 - d.dcm(alpha_e)) + lin.delta_m * kin.b * kin.eps_dot
                    + c.K_1 * gamma * (f_e - x4))
+        if c.vortex:
+            # the vortex force is normal to the chord: U c_v (cos alpha, sin alpha) in (lift, drag),
+            # at K_mv chords ahead of the quarter chord
+            gamma = gamma + kin.ux * y[4]
+            gamma_d = gamma_d + kin.uy * y[4]
+            gamma_m = gamma_m + c.K_mv * u * y[4]
         return gamma, gamma_d, gamma_m
 
     def quasisteady_states(self, kin: SectionKinematics):
@@ -204,7 +229,7 @@ class BeddoesLeishmanStall:
         q = kin.uy + kin.b * kin.eps_dot
         p = q + math.pi / lin.lift_slope * kin.b * kin.eps_dot
         f_f, _ = self.separation(ca.atan2(p, kin.ux))
-        return ca.vertcat(c.A1 * q, c.A2 * q, p, f_f)
+        return ca.vertcat(c.A1 * q, c.A2 * q, p, f_f, *([0.0] if c.vortex else []))
 
 
 def theory_from_vector(values, names=COEFFICIENT_NAMES, linear: LinearCoefficients = None, airfoil=None,

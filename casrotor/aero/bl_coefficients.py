@@ -4,7 +4,8 @@ decision-variable names and bounds used by an identification, and the file reade
 Files: models/beddoes_leishman/<name>.toml (schema in models/beddoes_leishman/README.md):
 [provenance] (source, free notes), [indicial] A1, A2, b1, b2 (R. T. Jones's Wagner
 approximation phi(s) = 1 - A1 e^{-b1 s} - A2 e^{-b2 s}, s in semichords travelled),
-[time_constants] T_p, T_f (in b/U), [moment] K_1 (chords). The equations that use them are in
+[time_constants] T_p, T_f (in b/U), [moment] K_1 (chords), optional [vortex] K_v, T_v, K_mv. The
+equations that use them are in
 casrotor.aero.beddoes_leishman and docs/theory/beddoes_leishman.md.
 """
 
@@ -21,17 +22,25 @@ import numpy as np
 
 from casrotor.errors import InputError
 
-__all__ = ["COEFFICIENT_BOUNDS", "COEFFICIENT_NAMES", "BeddoesLeishmanCoefficients", "coefficients_toml",
+__all__ = ["ALL_NAMES", "COEFFICIENT_BOUNDS", "COEFFICIENT_NAMES", "VORTEX_NAMES", "BeddoesLeishmanCoefficients", "coefficients_toml",
            "load_coefficients", "models_folder"]
 
 # Decision variables of an identification, in vector order; file keys in [table].key form.
 COEFFICIENT_NAMES = ("A1", "A2", "b1", "b2", "T_p", "T_f", "K_1")
+# The optional leading-edge-vortex extension (casrotor.aero.beddoes_leishman, "vortex lift"):
+# absent from a file (or K_v = 0) the theory is HGM's four-state form exactly.
+VORTEX_NAMES = ("K_v", "T_v", "K_mv")
+ALL_NAMES = COEFFICIENT_NAMES + VORTEX_NAMES
 _FILE_KEYS = {"indicial": ("A1", "A2", "b1", "b2"), "time_constants": ("T_p", "T_f"), "moment": ("K_1",)}
+_OPTIONAL_KEYS = {"vortex": VORTEX_NAMES}
 # Physical bounds (inclusive, for an NLP): Wagner amplitudes in (0, 1) with A1 + A2 < 1 so that
 # the impulsive part 1 - A1 - A2 stays positive; decay rates and time constants > 0; K_1 a
 # centre-of-pressure shift of at most half a chord (LB's K_1 for NACA 0012 is of order -0.1).
 COEFFICIENT_BOUNDS = {"A1": (1e-3, 0.999), "A2": (1e-3, 0.999), "b1": (1e-3, 5.0), "b2": (1e-3, 5.0),
-                      "T_p": (0.05, 50.0), "T_f": (0.05, 50.0), "K_1": (-0.5, 0.5)}
+                      "T_p": (0.05, 50.0), "T_f": (0.05, 50.0), "K_1": (-0.5, 0.5),
+                      # vortex: feed gain >= 0 (a vortex adds lift), decay time > 0, its
+                      # centre of pressure within half a chord of the quarter chord
+                      "K_v": (0.0, 5.0), "T_v": (0.5, 50.0), "K_mv": (-0.5, 0.5)}
 
 @dataclass(frozen=True)
 class BeddoesLeishmanCoefficients:
@@ -41,6 +50,9 @@ class BeddoesLeishmanCoefficients:
     s = U t / b the distance travelled in semichords. T_p [-]: pressure-lag time constant, T_f [-]:
     separation-point time constant, both in units of b/U (HGM's T_u). K_1 [-]: centre-of-pressure
     shift per unit of separation (1 - f) in chords, positive forward (LB's K_1; nose-down if < 0).
+    Vortex extension (``vortex`` true unless K_v is the number 0): K_v [-] feed gain of the
+    vortex normal force per unit of lift lost to the advancing separation, T_v [-] its decay time
+    in b/U, K_mv [chord] its centre of pressure ahead of the quarter chord (nose-down if < 0).
     Fields may be CasADi expressions (identification); ``source``/``path`` are provenance only.
     """
 
@@ -51,8 +63,16 @@ class BeddoesLeishmanCoefficients:
     T_p: object
     T_f: object
     K_1: object
+    K_v: object = 0.0
+    T_v: object = 6.0
+    K_mv: object = 0.0
     source: str = ""
     path: str = ""
+
+    @property
+    def vortex(self) -> bool:
+        """True when the vortex state is on (K_v symbolic or nonzero)."""
+        return not (isinstance(self.K_v, (int, float)) and self.K_v == 0.0)
 
     def vector(self, names=COEFFICIENT_NAMES) -> np.ndarray:
         """Numeric values in ``names`` order (the inverse of ``with_vector``)."""
@@ -70,9 +90,9 @@ class BeddoesLeishmanCoefficients:
 
 def _assign(values, names):
     names = tuple(names)
-    unknown = [n for n in names if n not in COEFFICIENT_NAMES]
+    unknown = [n for n in names if n not in ALL_NAMES]
     if unknown:
-        raise ValueError(f"unknown Beddoes-Leishman coefficient(s) {unknown}; known: {COEFFICIENT_NAMES}")
+        raise ValueError(f"unknown Beddoes-Leishman coefficient(s) {unknown}; known: {ALL_NAMES}")
     n = values.numel() if isinstance(values, (ca.SX, ca.MX, ca.DM)) else len(values)
     if n != len(names):
         raise ValueError(f"{n} values for {len(names)} names")
@@ -98,7 +118,7 @@ def load_coefficients(name_or_path) -> BeddoesLeishmanCoefficients:
         data = tomllib.loads(path.read_text(encoding="utf-8"))
     except (OSError, UnicodeDecodeError, tomllib.TOMLDecodeError) as exc:
         raise InputError(f"{where}: cannot read: {exc}") from None
-    allowed = {"provenance"} | set(_FILE_KEYS)
+    allowed = {"provenance"} | set(_FILE_KEYS) | set(_OPTIONAL_KEYS)
     for key in data:
         if key not in allowed:
             raise InputError(f"{where}: unknown table [{key}] (allowed: {', '.join(sorted(allowed))})")
@@ -106,7 +126,8 @@ def load_coefficients(name_or_path) -> BeddoesLeishmanCoefficients:
     if not isinstance(prov, dict) or not isinstance(prov.get("source"), str) or not prov["source"].strip():
         raise InputError(f"{where}: [provenance] needs a non-empty 'source' string")
     values = {}
-    for table, keys in _FILE_KEYS.items():
+    tables = dict(_FILE_KEYS, **{t: k for t, k in _OPTIONAL_KEYS.items() if t in data})
+    for table, keys in tables.items():
         t = data.get(table)
         if not isinstance(t, dict):
             raise InputError(f"{where}: missing table [{table}]")
@@ -130,7 +151,8 @@ def coefficients_toml(coeffs: BeddoesLeishmanCoefficients, provenance: str) -> s
     """TOML text of a coefficient set, readable by load_coefficients. ``provenance``: the header
     comments and [provenance] tables (for a fit: casrotor.aero.fit_data.provenance_toml)."""
     lines = [provenance.rstrip(), ""]
-    for table, keys in _FILE_KEYS.items():
+    tables = dict(_FILE_KEYS, **(_OPTIONAL_KEYS if coeffs.vortex else {}))
+    for table, keys in tables.items():
         lines.append(f"[{table}]")
         lines += [f"{k} = {float(getattr(coeffs, k)):.6g}" for k in keys]
         lines.append("")

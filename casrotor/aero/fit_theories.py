@@ -42,10 +42,12 @@ class OneraFamily:
 
     name = "onera"
     theory_name = "dynamic-stall"
-    n_states = 7
     linear_in_states = True
     default_free = fit_data.DEFAULT_FREE
     models_folder = "onera"
+
+    def n_states(self, base, free):
+        return 7
 
     def bounds(self, name):
         if name not in fit_data.PARAMETERS:
@@ -88,15 +90,18 @@ class BeddoesLeishmanFamily:
 
     name = "beddoes-leishman"
     theory_name = "beddoes-leishman"
-    n_states = 4
     linear_in_states = False
     default_free = BL_DEFAULT_FREE
     models_folder = "beddoes_leishman"
 
+    def n_states(self, base, free):
+        """4 (HGM), 5 when the vortex state is on in the base set or any vortex constant is free."""
+        return 5 if base.vortex or any(n in blc.VORTEX_NAMES for n in free) else 4
+
     def bounds(self, name):
         if name not in blc.COEFFICIENT_BOUNDS:
             raise InputError(f"identification: unknown parameter {name!r} of theory beddoes-leishman "
-                             f"(known: {', '.join(blc.COEFFICIENT_NAMES)})")
+                             f"(known: {', '.join(blc.ALL_NAMES)})")
         return blc.COEFFICIENT_BOUNDS[name]
 
     def load(self, base):

@@ -118,7 +118,7 @@ class FitProblem:
         if not self.free:
             raise InputError("identification: no free parameter")
         bounds = [self.family.bounds(n) for n in self.free]
-        self.n_states = self.family.n_states
+        self.n_states = self.family.n_states(self.base, self.free)
         self.frames = list(frames)
         if not self.frames:
             raise InputError("identification: no frames given")
