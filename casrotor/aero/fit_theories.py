@@ -20,6 +20,8 @@ casrotor.aero.fit_data.provenance_toml (frames fitted, weights, prior, mesh, IPO
 
 from __future__ import annotations
 
+import numpy as np
+
 from casrotor.errors import InputError
 from casrotor.aero import bl_coefficients as blc
 from casrotor.aero import fit_data
@@ -48,6 +50,10 @@ class OneraFamily:
 
     def n_states(self, base, free):
         return 7
+
+    def start_state(self, n):
+        """Newton's start for the periodic states (any: the system is linear in them)."""
+        return np.zeros(n)
 
     def bounds(self, name):
         if name not in fit_data.PARAMETERS:
@@ -97,6 +103,12 @@ class BeddoesLeishmanFamily:
     def n_states(self, base, free):
         """4 (HGM), 5 when the vortex state is on in the base set or any vortex constant is free."""
         return 5 if base.vortex or any(n in blc.VORTEX_NAMES for n in free) else 4
+
+    def start_state(self, n):
+        """Newton's start: attached flow (x_4 = 1), no lag, no vortex."""
+        x = np.zeros(n)
+        x[3] = 1.0
+        return x
 
     def bounds(self, name):
         if name not in blc.COEFFICIENT_BOUNDS:

@@ -244,12 +244,19 @@ class FitProblem:
     def states_of(self, w):
         return [np.asarray(w[sl]).reshape((self.n_states, -1), order="F") for sl in self.state_slices]
 
-    def solve_states(self, p, tol=1e-11, max_newton=12):
+    def solve_states(self, p, tol=1e-11, max_newton=12, start=None):
         """Full vector with the periodic collocation states for parameters p, plus the factorised
         state Jacobian at them. Newton on the collocation equations from zero states: one step is
         exact when the states enter linearly (ONERA); B-L's block-triangular system takes two or
-        three. tol: max |g| [state units per interval]; far below the collocation error (~1e-4)."""
+        three. tol: max |g| [state units per interval]; far below the collocation error (~1e-4).
+        start: a full vector whose states start Newton (default: the family's start_state)."""
         w = self.pack(p)
+        if start is not None:
+            w[len(self.free):] = np.asarray(start, float)[len(self.free):]
+        else:
+            x0 = self.family.start_state(self.n_states)
+            for sl in self.state_slices:
+                w[sl] = np.tile(x0, (sl.stop - sl.start) // self.n_states)
         npar = len(self.free)
         for _ in range(max_newton):
             jac = _to_scipy(self.jac_g_fun(w))
@@ -365,7 +372,8 @@ def identify(problem: FitProblem, verbose=False, max_iter=300, tol=1e-8) -> FitR
     # IPOPT may leave a bound violated by its tolerance (1e-8): clip onto the box, so the file
     # passes the loader's sign checks (the states are re-solved at the clipped point)
     p_hat = np.clip(np.array(sol["x"]).ravel()[:npar], problem.lbp, problem.ubp)
-    w, lu, jac = problem.solve_states(p_hat)   # re-solve the states exactly (same NLP point)
+    # re-solve the states exactly (same NLP point), Newton from IPOPT's states
+    w, lu, jac = problem.solve_states(p_hat, start=np.array(sol["x"]).ravel())
     seconds = time.perf_counter() - t0
     # Gauss-Newton standard errors: sigma^2 (S^T S)^-1 with sigma^2 = rss / (m - n)
     r = np.array(problem.residual_fun(w)).ravel()
