@@ -22,8 +22,8 @@ import numpy as np
 
 from casrotor.errors import InputError
 
-__all__ = ["ALL_NAMES", "COEFFICIENT_BOUNDS", "COEFFICIENT_NAMES", "VORTEX_NAMES", "BeddoesLeishmanCoefficients", "coefficients_toml",
-           "load_coefficients", "models_folder"]
+__all__ = ["ALL_NAMES", "COEFFICIENT_BOUNDS", "COEFFICIENT_NAMES", "VORTEX_NAMES", "BeddoesLeishmanCoefficients",
+           "coefficients_toml", "load_coefficients", "models_folder"]
 
 # Decision variables of an identification, in vector order; file keys in [table].key form.
 COEFFICIENT_NAMES = ("A1", "A2", "b1", "b2", "T_p", "T_f", "K_1")
