@@ -104,3 +104,12 @@ def test_recovers_known_coefficients():
     for label, errs in res.errors.items():
         for c, (rms, _) in errs.items():
             assert 0.7 * SIGMA < rms < 1.3 * SIGMA, (label, c, rms)
+
+
+def test_cli_refuses_unknown_parameter_of_the_theory(capsys):
+    """A parameter of the other theory (or a misspelt one) ends in one line, exit 2, before any fit."""
+    from casrotor.cli.main import main
+    for bad in ("lift.a[0]", "T_q"):
+        assert main(["airfoil-fit", "--theory", "beddoes-leishman", "--frames", "10221", "--free", bad]) == 2
+        err = capsys.readouterr().err
+        assert f"unknown parameter {bad!r} of theory beddoes-leishman" in err and err.count("\n") == 1
