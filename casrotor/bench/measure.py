@@ -6,7 +6,7 @@
   step   the neighbouring point mu + 0.01, warm-started from the cold orbit (a sweep step).
 
 ``collocation-condensed`` is Collocation(condensed=True) (IPOPT on the node states,
-casrotor.periodic.condensed_solve); ``collocation`` is the full transcription unless the tree's
+casrotor.periodic.condensed_solve), ``collocation-condensed-jit`` the same with jit=True; ``collocation`` is the full transcription unless the tree's
 default says otherwise (it is passed no ``condensed``). ``collocation-jit`` compiles the point functions first (``jit=True``, passed explicitly) and
 times that compile (or the load of the cached library) on its own as ``compile_s``; "cold" is
 then the first solve after it, as for a model built earlier. Shooting on the dynamic-stall
@@ -23,14 +23,15 @@ from .scipy_baseline import scipy_case
 from .tree_api import TreeAPI
 
 STEP_MU = 0.01
+COLLOCATIONS = ("collocation", "collocation-condensed", "collocation-jit", "collocation-condensed-jit")
 
 
 def _method(api, spec, rotor, op, out):
     """The spec's method object (timing the jit compile into ``out``)."""
-    if spec["method"] in ("collocation", "collocation-condensed", "collocation-jit"):
+    if spec["method"] in COLLOCATIONS:
         intervals = spec.get("intervals") or api.default_intervals(spec["aero"])
-        jit = spec["method"] == "collocation-jit"
-        condensed = spec["method"] == "collocation-condensed"
+        jit = spec["method"].endswith("-jit")
+        condensed = "condensed" in spec["method"]
         method = api.collocation(intervals=intervals, jit=jit, **({"condensed": True} if condensed else {}))
         if jit:
             problem = api.periodic_problem(api.blade_model(rotor, spec["structure"], spec["aero"]), op)

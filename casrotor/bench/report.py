@@ -24,7 +24,8 @@ LEGEND = ("cold/warm/step: wall seconds; cpu: process seconds; it: iterations (I
 def compare_group(group: list) -> None:
     """Add |col-sho| and the SciPy ratio to the rows of one (structure, aero) model, in place."""
     by = {r["method"].rstrip("*"): r for r in group if not r.get("error")}
-    collocations = [m for m in ("collocation", "collocation-condensed", "collocation-jit") if m in by]
+    collocations = [m for m in ("collocation", "collocation-condensed", "collocation-jit", "collocation-condensed-jit")
+                    if m in by]
     if "shooting" in by:
         for m in collocations:
             d = abs(by[m]["lag_damping_per_s"] - by["shooting"]["lag_damping_per_s"])
@@ -57,16 +58,16 @@ def print_head(hdr: str, stream) -> None:
 def print_table(rows, stream=None):
     """The fixed-width results table (one line per (model, method))."""
     stream = stream or sys.stdout
-    hdr = (f"{'structure':<26} {'aero':<13} {'n_x':>3} {'method':<15} {'cold s':>8} {'cpu':>7} {'it':>3} "
+    hdr = (f"{'structure':<26} {'aero':<13} {'n_x':>3} {'method':<25} {'cold s':>8} {'cpu':>7} {'it':>3} "
            f"{'warm s':>7} {'cpu':>6} {'it':>3} {'step s':>7} {'cpu':>6} {'it':>3} {'RSS MB':>7} {'lag 1/s':>13} "
            f"{'|col-sho|':>9} {'/scipy':>7}")
     print_head(hdr, stream)
     for r in rows:
         if r.get("error"):
-            print(f"{r['structure']:<26} {r['aero']:<13} {fmt(r.get('n_x'), '>3')} {r['method']:<15} "
+            print(f"{r['structure']:<26} {r['aero']:<13} {fmt(r.get('n_x'), '>3')} {r['method']:<25} "
                   f"ERROR {r['error']}", file=stream)
             continue
-        print(f"{r['structure']:<26} {r['aero']:<13} {r['n_x']:>3} {r['method']:<15} "
+        print(f"{r['structure']:<26} {r['aero']:<13} {r['n_x']:>3} {r['method']:<25} "
               f"{fmt(r.get('cold_s'), '8.2f')} {fmt(r.get('cold_cpu_s'), '7.2f')} {fmt(r.get('cold_iter'), '>3')} "
               f"{fmt(r.get('warm_s'), '7.3f')} {fmt(r.get('warm_cpu_s'), '6.3f')} {fmt(r.get('warm_iter'), '>3')} "
               f"{fmt(r.get('step_s'), '7.3f')} {fmt(r.get('step_cpu_s'), '6.3f')} {fmt(r.get('step_iter'), '>3')} "

@@ -22,6 +22,11 @@ class BoundedCache:
         self.size = size
         self._entries: OrderedDict = OrderedDict()
 
+    def find(self, owner, key):
+        """The value stored for (owner, key), or None (nothing is built)."""
+        hit = self._entries.get((id(owner), key))
+        return hit[1] if hit is not None and hit[0]() is owner else None
+
     def get(self, owner, key, build):
         """The value stored for (owner, key), or ``build()`` stored and returned."""
         slot = (id(owner), key)

@@ -37,10 +37,11 @@ import numpy as np
 from casrotor.errors import ConvergenceError, InputError
 from casrotor.periodic.cache import SOLVERS
 from casrotor.periodic.ipopt import equation_solver
+from casrotor.periodic.jacobian_cache import CachingJacobian
 from casrotor.periodic.jacobian_pattern import jacobian_pattern
 from casrotor.periodic.layout import CollocationLayout, collocation_coefficients
 from casrotor.periodic.orbit import PeriodicOrbit
-from casrotor.periodic.points import (evaluate_blocks, mapped, parameter_point_function, point_functions,
+from casrotor.periodic.points import (dense_blocks, evaluate_blocks, mapped, parameter_point_function, point_functions,
                                       rhs_jacobian_derivative)
 from casrotor.periodic.problem import PeriodicProblem
 from casrotor.periodic.shooting import Shooting
@@ -133,10 +134,15 @@ class Collocation:
         collocation point; no AD through the whole graph). Layout of w and g: casrotor.periodic.
         layout, w = [vec xn; vec xc; z; vec S], g = [collocation; continuity; quadrature sums;
         closure]. This is the one place the collocation equations are written."""
+        return self._equation_functions(problem)[0]
+
+    def _equation_functions(self, problem: PeriodicProblem):
+        """(CollocationEquations, JGB (w, p) -> (g, dg/dw, per-point block nonzeros)), built
+        once per problem and mesh."""
         return SOLVERS.get(problem.rhs, self._equations_key(problem, "residual"),
                            lambda: self._build_equations(problem))
 
-    def _build_equations(self, problem: PeriodicProblem) -> CollocationEquations:
+    def _build_equations(self, problem: PeriodicProblem):
         nx, nz, nh, N, d = problem.n_x, problem.n_z, problem.n_h, self.intervals, self.degree
         M = N * d
         _, C, D, B = collocation_coefficients(d, self.scheme)
@@ -177,8 +183,10 @@ class Collocation:
             J = ca.vertcat(J, ca.jacobian(closure, w))
         G = ca.Function("collocation_g", [w, p], [g], ["x", "p"], ["g"])
         JG = ca.Function("collocation_jac_g", [w, p], [equations(FH), J], ["x", "p"], ["g", "jac_g_x"])
+        JGB = ca.Function("collocation_jac_g_blocks", [w, p], [equations(FH), J, JNZ], ["x", "p"],
+                          ["g", "jac_g_x", "jac_nz"])
         avg = ca.Function("avg", [w, p], [S[:, N - 1] / problem.period]) if nz else None
-        return CollocationEquations(G, JG, avg, (w, p, g))
+        return CollocationEquations(G, JG, avg, (w, p, g)), JGB
 
     def parameter_jacobian(self, problem: PeriodicProblem) -> ca.Function:
         """JP(w, p) -> dg/dp (sparse), assembled like JG from the per-point blocks d fh / dp
@@ -204,14 +212,19 @@ class Collocation:
         """The IPOPT solver of the collocation equations, with the constraint Jacobian supplied
         through the IPOPT interface's ``jac_g`` option (CasADi would otherwise colour the whole
         Jacobian, ~n_x (d + 1) forward directions, each evaluating the rhs map at every point)."""
-        return SOLVERS.get(problem.rhs, ("solver", problem.outputs, problem.closure, problem.period, self),
-                           lambda: self._build_solver(problem))
+        return SOLVERS.get(problem.rhs, self._solver_key(problem), lambda: self._build_solver(problem))
+
+    def _solver_key(self, problem: PeriodicProblem) -> tuple:
+        return ("solver", problem.outputs, problem.closure, problem.period, self)
 
     def _build_solver(self, problem: PeriodicProblem):
-        nx, nz, N, d = problem.n_x, problem.n_z, self.intervals, self.degree
-        _, JG, avg_fun, (w, p, g) = self.residual_functions(problem)
-        solver = equation_solver(w, p, g, JG, tol=self.tol, max_iter=self.max_iter, options=self.ipopt)
-        return solver, avg_fun, (nx, nz, N, d)
+        (_, _, avg_fun, (w, p, g)), JGB = self._equation_functions(problem)
+        lay = self.layout(problem)
+        # IPOPT's Jacobian evaluations keep their point blocks: the last one, at the converged
+        # iterate, gives the Floquet factors (casrotor.periodic.jacobian_cache)
+        jac = CachingJacobian(JGB, slice(lay.collocation_states, lay.unknowns), slice(lay.unknowns, lay.sums))
+        solver = equation_solver(w, p, g, jac, tol=self.tol, max_iter=self.max_iter, options=self.ipopt)
+        return solver, avg_fun, jac
 
     # ------------------------------------------------------------------ solve
     def initial_guess(self, problem: PeriodicProblem, guess=None):
@@ -258,7 +271,8 @@ class Collocation:
         if self.condensed:
             from casrotor.periodic.condensed_solve import solve_condensed
             return solve_condensed(self, problem, guess, raise_on_failure)
-        solver, avg_fun, (nx, nz, N, d) = self.solver(problem)
+        solver, _, _ = self.solver(problem)
+        N, d = self.intervals, self.degree
         w0 = self.initial_guess(problem, guess)
         start = time.perf_counter()
         sol = solver(x0=w0, p=problem.p, lbg=0, ubg=0)
@@ -297,20 +311,31 @@ class Collocation:
         xc = orbit.stats["collocation_states"]
         if orbit.stats.get("factor_states") is xc and self.same_mesh(orbit, problem):
             return nodes, orbit.stats["transition_factors"]   # formed by the condensed solve
-        factors, _, _ = self.factor_data(problem, xc, orbit.z, orbit.p)
+        factors, _, _ = self.factor_data(problem, xc, orbit.z, orbit.p, blocks=self.solved_point_blocks(problem, orbit))
         return nodes, factors
 
-    def factor_data(self, problem: PeriodicProblem, xc, z, p, adjoint: bool = False):
+    def solved_point_blocks(self, problem: PeriodicProblem, orbit: PeriodicOrbit):
+        """The point blocks d[f; h]/d(x, z) of IPOPT's last Jacobian evaluation if it was at
+        exactly this orbit's collocation states, z and p (the converged iterate of its solve),
+        as (N d, rows, columns); else None (then they are evaluated afresh)."""
+        built = SOLVERS.find(problem.rhs, self._solver_key(problem))
+        if built is None or not self.same_mesh(orbit, problem):
+            return None
+        nz = built[2].blocks_at(orbit.stats["collocation_states"], orbit.z, orbit.p)
+        return None if nz is None else dense_blocks(nz, self.point_functions(problem)[2])
+
+    def factor_data(self, problem: PeriodicProblem, xc, z, p, adjoint: bool = False, blocks=None):
         """Phi_k from the collocation equations by the implicit-function theorem: with residual
         R(x_k, X_k) = 0 and end value E(x_k, X_k), Phi_k = dE/dx_k - dE/dX (dR/dX)^-1 dR/dx_k,
         where dR/dx_k = C_0 I, dR/dX = A_k = C^T (x) I - h diag(J_kr) with J_kr = df/dx at the
         collocation points (the same point blocks as the NLP Jacobian), dE/dx_k = D_0 I,
         dE/dX = D^T (x) I. Returns ([Phi_k], U, Y) with Y_k = A_k^-1 dR/dx_k (N, n_x d, n_x) and,
-        if ``adjoint``, U_k = dE/dX A_k^-1 (N, n_x, n_x d), else None."""
+        if ``adjoint``, U_k = dE/dX A_k^-1 (N, n_x, n_x d), else None. ``blocks``: the point
+        Jacobians at (xc, z, p) if already evaluated (``point_jacobians``' array)."""
         nx, N, d = problem.n_x, self.intervals, self.degree
         _, C, D, _ = collocation_coefficients(d, self.scheme)
         h = problem.period / N
-        A = self.point_jacobians(problem, xc, z, p)[:, :nx, :nx]
+        A = (self.point_jacobians(problem, xc, z, p) if blocks is None else blocks)[:, :nx, :nx]
         A = A.reshape(N, d, nx, nx)
         eye = np.eye(nx)
         dRX = np.kron(C[1:].T, eye)[None].repeat(N, axis=0)  # rows (r, i), columns (j, i')

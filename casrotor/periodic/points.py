@@ -33,7 +33,10 @@ def point_functions(problem: PeriodicProblem, jit: bool = False):
     sparsity of that block. ``jit``: both compiled to C (casrotor.periodic.compiled)."""
     def build():
         x, t, z, p, fh = _point_expression(problem)
-        jac = ca.jacobian(fh, ca.vertcat(x, z))
+        # cse again after differentiating: forward AD repeats subexpressions across its
+        # directions (largest model: 243k -> 222k instructions, point-Jacobian evaluation
+        # ~25 % cheaper, bit-identical values; docs/performance.md, issue 16)
+        jac = ca.cse(ca.jacobian(fh, ca.vertcat(x, z)))
         names = ["x", "t", "z", "p"]
         nominal = ca.Function("colloc_point", [x, t, z, p], [fh], names, ["fh"])
         jacobian = ca.Function("colloc_point_jac", [x, t, z, p], [fh, jac.nz[:]], names, ["fh", "jac_nz"])
@@ -78,8 +81,14 @@ def evaluate_blocks(function: ca.Function, block: ca.Sparsity, x, t, z, p) -> np
     n = np.shape(x)[1]
     z, p = np.asarray(z, float).reshape(-1, 1), np.asarray(p, float).reshape(-1, 1)
     res = mapped(function, n)(x, t, np.tile(z, (1, n)), np.tile(p, (1, n)))
-    nz = np.asarray(res[-1] if isinstance(res, tuple) else res)
-    out = np.zeros((n, block.size1(), block.size2()))
+    return dense_blocks(res[-1] if isinstance(res, tuple) else res, block)
+
+
+def dense_blocks(nonzeros, block: ca.Sparsity) -> np.ndarray:
+    """Block nonzeros (nnz, n), one column per point, as a dense array (n, rows, columns of
+    ``block``)."""
+    nz = np.asarray(nonzeros)
+    out = np.zeros((nz.shape[1], block.size1(), block.size2()))
     brow, bcol = block.get_triplet()
     out[:, brow, bcol] = nz.T
     return out
