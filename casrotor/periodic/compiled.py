@@ -54,8 +54,9 @@ def find_compiler() -> str:
                      "(install one, set CC, or run without jit)")
 
 
-def compile_function(fun: ca.Function, flags=DEFAULT_FLAGS) -> ca.Function:
-    """``fun`` as a Function evaluated by compiled C code (same name, inputs and outputs).
+def compile_function(fun: ca.Function, flags=DEFAULT_FLAGS, options: dict | None = None) -> ca.Function:
+    """``fun`` as a Function evaluated by compiled C code (same name, inputs and outputs);
+    ``options``: options of the loaded external Function (ca.external).
 
     The library is looked up by the SHA-256 of the generated source, the compiler path and
     the flags; it is built only if absent, into a temporary file renamed into place, so that
@@ -69,7 +70,7 @@ def compile_function(fun: ca.Function, flags=DEFAULT_FLAGS) -> ca.Function:
     target = cache_dir() / f"{name}_{digest}.so"
     if not target.exists():
         _build(source, target, compiler, flags)
-    return ca.external(name, str(target))
+    return ca.external(name, str(target), options or {})
 
 
 def _build(source: str, target: Path, compiler: str, flags) -> None:

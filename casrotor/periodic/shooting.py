@@ -49,7 +49,9 @@ class Shooting:
     with the former 8 x 4): the segment count does not change the accuracy, only the Newton
     work, and K = 1 or 2 was 1.0-4.6x cheaper than K = 8 at every point of the method study
     (docs/method_study.md); 2 rather than 1 as a hedge for strongly unstable orbits, where one
-    long segment amplifies Newton's errors."""
+    long segment amplifies Newton's errors. `jit`: the integrators' right-hand sides (states and
+    variational system) as compiled C, cached on disk (casrotor.periodic.compiled_dae; same
+    arithmetic; needs a C compiler and multistep "adams")."""
 
     segments: int = 2
     abstol: float = 1e-12
@@ -60,6 +62,7 @@ class Shooting:
     floquet_substeps: int = 16
     name: str = "shooting"
     multistep: str = "adams"
+    jit: bool = False
 
     def __post_init__(self):
         if self.segments < 1:
@@ -68,6 +71,9 @@ class Shooting:
             raise InputError("shooting: tolerances must be positive")
         if self.multistep not in ("adams", "bdf"):
             raise InputError(f"shooting: multistep must be adams or bdf, got {self.multistep!r}")
+        if self.jit and self.multistep != "adams":
+            raise InputError("shooting: jit needs multistep='adams' (the compiled right-hand side carries no "
+                             "exact derivatives for BDF's Newton matrices; casrotor.periodic.compiled_dae)")
 
     # ------------------------------------------------------------------ the method's family
     def refined(self) -> "Shooting":
@@ -101,7 +107,7 @@ class Shooting:
     def _integrator(self, problem: PeriodicProblem, duration: float, samples: int):
         """Plain integration of the states (and quadratures) over `duration` from t0, output at
         `samples` equal steps; parameters [z; p; t0]."""
-        key = ("int", problem.outputs, duration, samples, self.abstol, self.reltol, self.multistep)
+        key = ("int", problem.outputs, duration, samples, self.abstol, self.reltol, self.multistep, self.jit)
         return SOLVERS.get(problem.rhs, key, lambda: self._build_integrator(problem, duration, samples))
 
     def _build_integrator(self, problem: PeriodicProblem, duration: float, samples: int):
@@ -110,7 +116,15 @@ class Shooting:
         if problem.n_h:
             dae["quad"] = problem.outputs(x, t0 + tau, z, p)
         grid = list(np.linspace(0.0, duration, samples + 1)[1:])
-        return ca.integrator("segment", "cvodes", dae, 0.0, grid, self._options())
+        return ca.integrator("segment", "cvodes", self._compiled(dae, "shooting_rhs"), 0.0, grid, self._options())
+
+    def _compiled(self, dae: dict, name: str) -> dict:
+        """``dae`` itself, or with ``jit`` its right-hand sides as compiled C
+        (casrotor.periodic.compiled_dae; same arithmetic)."""
+        if not self.jit:
+            return dae
+        from casrotor.periodic.compiled_dae import compiled_dae
+        return compiled_dae(dae, name)
 
     def _variational_rhs(self, problem: PeriodicProblem):
         """Symbols and right-hand sides of the variational system, after one common-
@@ -138,7 +152,7 @@ class Shooting:
         """Integrator of the states with the variational equations over `duration`: augmented
         state [x; vec Phi; vec Phi_z] (Phi_z only `with_z`), quadratures [q; vec dq/dx0;
         vec dq/dz] (if the problem has outputs and `with_z`); parameters [z; p; t0]."""
-        key = ("var", problem.outputs, duration, with_z, self.abstol, self.reltol, self.multistep)
+        key = ("var", problem.outputs, duration, with_z, self.abstol, self.reltol, self.multistep, self.jit)
         return SOLVERS.get(problem.rhs, key, lambda: self._build_variational(problem, duration, with_z))
 
     def _build_variational(self, problem: PeriodicProblem, duration: float, with_z: bool):
@@ -150,6 +164,7 @@ class Shooting:
         dae = {"x": ca.vertcat(*xa), "t": tau, "p": ca.vertcat(z, p, t0), "ode": ca.vertcat(*rhs)}
         if with_z and quad:
             dae["quad"] = ca.vertcat(*quad)
+        dae = self._compiled(dae, "shooting_var_z" if with_z else "shooting_var")
         return ca.integrator("variational", "cvodes", dae, 0.0, [duration], self._options())
 
     def _segment_functions(self, problem: PeriodicProblem):
