@@ -10,7 +10,8 @@ from __future__ import annotations
 from casrotor.aero.registry import AERO_THEORIES as AEROS
 from casrotor.structure.registry import STRUCTURES
 
-METHODS = ("collocation", "collocation-condensed", "collocation-jit", "collocation-condensed-jit", "shooting", "scipy")
+METHODS = ("collocation", "collocation-condensed", "collocation-jit", "collocation-condensed-jit", "shooting",
+           "shooting-jit", "scipy")
 QUICK_STRUCTURES = ("rigid-flap-lag", "flap-lag-torsion")
 QUICK_AEROS = ("linear",)
 # the benchmark point (docs/performance.md): moderate advance ratio, forward shaft tilt

@@ -9,7 +9,8 @@
 casrotor.periodic.condensed_solve), ``collocation-condensed-jit`` the same with jit=True; ``collocation`` is the full transcription unless the tree's
 default says otherwise (it is passed no ``condensed``). ``collocation-jit`` compiles the point functions first (``jit=True``, passed explicitly) and
 times that compile (or the load of the cached library) on its own as ``compile_s``; "cold" is
-then the first solve after it, as for a model built earlier. Shooting on the dynamic-stall
+then the first solve after it, as for a model built earlier. ``shooting-jit`` is Shooting(jit=True)
+(compiled CVODES right-hand sides), its compile timed the same way (``Shooting.prepare``). Shooting on the dynamic-stall
 models uses tol = 1e-9 (marked "shooting*"): their table look-ups make the residual noisy at
 ~1e-10 (the default tol), where Newton stalls.
 
@@ -38,8 +39,12 @@ def _method(api, spec, rotor, op, out):
             _, out["compile_s"], _ = timed(lambda: api.point_functions(method, problem))
         return method
     stall = spec["aero"] == "dynamic-stall"
-    out["method"] = "shooting*" if stall else "shooting"
-    return api.Shooting(tol=1e-9) if stall else api.Shooting()
+    out["method"] = spec["method"] + ("*" if stall else "")
+    method = api.Shooting(**({"tol": 1e-9} if stall else {}), **({"jit": True} if spec["method"] == "shooting-jit" else {}))
+    if spec["method"] == "shooting-jit":
+        problem = api.periodic_problem(api.blade_model(rotor, spec["structure"], spec["aero"]), op)
+        _, out["compile_s"], _ = timed(lambda: method.prepare(problem))
+    return method
 
 
 def casrotor_case(out, api, spec, rotor, op, op2):

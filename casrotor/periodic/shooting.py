@@ -93,6 +93,13 @@ class Shooting:
         return replace(collocation, max_iter=self.max_iter)
 
     # ------------------------------------------------------------------ integrators
+    def prepare(self, problem: PeriodicProblem) -> None:
+        """Build (with ``jit``: compile, or load from the disk cache) the integrators a solve and
+        its Floquet analysis use, so that their cost can be timed apart from the solve."""
+        self._segment_functions(problem)
+        self._variational(problem, problem.period / (self.segments * self.floquet_substeps), False)
+        self._integrator(problem, problem.period / self.segments, self.samples)
+
     def _options(self) -> dict:
         opts = {"abstol": self.abstol, "reltol": self.reltol, "max_num_steps": 200000, "quad_err_con": True}
         if self.multistep == "adams":
