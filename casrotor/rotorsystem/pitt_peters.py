@@ -21,7 +21,7 @@ and pitch moments C_L, C_M differ from C_s, C_c by signs only.
     Lt = [[1/2,         -15 pi X/64,  0          ],      ordering (0, c, s); Peters and
           [15 pi X/64,  2 (1 - X^2),  0          ],      HaQuang's 4 cos chi/(1 + cos chi)
           [0,           0,            2 (1 + X^2)]]      and 4/(1 + cos chi) in terms of X
-    X  = tan(chi/2), chi = atan(mu / lambda_0) the wake skew angle
+    X  = tan(chi/2), chi = atan(mu / |lambda_0|) the wake skew angle (below: flow up through the disk)
     V  = diag(v_T, v_m, v_m), v_T = sqrt(mu^2 + lambda_0^2), v_m = (mu^2 + lambda_0 (lambda_0 +
          lambda_i)) / v_T (the mass-flow parameter; Peters and HaQuang 1988).
 
@@ -30,6 +30,20 @@ disk (lambda_c = +(15 pi X/64) C_T / v_T, Coleman's and Mangler-Squire's fore-af
 and a rear-heavy loading lowers the mean (-15 pi X/64). With equal signs Lt would be indefinite
 at high skew ((1 - X^2) < (15 pi X/64)^2 for chi above about 70 deg) and the inflow unstable on
 its own; with opposite signs det Lt = (1 - X^2) + (15 pi X/64)^2 > 0 at every skew angle.
+
+Flow up through the disk (the seed's 16 deg aft shaft tilt at low thrust: lambda_0 < 0). The
+wake then leaves above the disk, and atan(mu / lambda_0) exceeds 90 deg, where Pitt and Peters'
+gains are not defined (X > 1 makes 2 (1 - X^2) negative and Lt indefinite as chi -> 180 deg, an
+axial windmill with an infinite fore-aft gradient). The linear actuator-disk problem is symmetric
+under reflection in the disk plane: it maps the flow up through the disk with thrust C onto the
+flow down through it with thrust -C, and the induced velocity w onto -w, while the in-plane
+flow, azimuth and load moments are unchanged. Linearity in the loads then gives the gains of
+the reflected problem, whose skew is 180 deg - chi: the skew angle that enters Lt is measured
+from the side the wake leaves on, chi = atan(mu / |lambda_0|) <= 90 deg, X = mu / (v_T +
+|lambda_0|). V and the momentum row are already reflection-invariant (v_T, and lambda_0
+(lambda_0 + lambda_i), are even in (lambda_0, lambda_i)). This is an extension by symmetry,
+not a result of Pitt and Peters' paper, and the actuator disk itself is a weak model near the
+windmill brake state.
 
 Steady part: with C_c = 0 in hover (X = 0) the first row is 2 v_T lambda_i = C_T, today's
 momentum inflow (casrotor.aero.inflow, same regularisation LAMBDA_EPS in v_T). Linearised,
@@ -67,12 +81,16 @@ def gain_matrix(X, lib=np):
 
 def flow_parameters(lam0, mu, alpha_s, lib=np):
     """(lambda_i, v_T, v_m, X) for the total uniform inflow lam0 [-]: the induced part, the total
-    flow, the mass-flow parameter and tan of half the wake skew angle chi = atan(mu / lam0)."""
+    flow, the mass-flow parameter and X = tan(chi/2) of the wake skew angle measured from the
+    side the wake leaves on, chi = atan(mu / |lam0|) in [0, 90 deg] (module docstring, "Flow
+    up through the disk")."""
     lam_i = lam0 + mu * lib.tan(alpha_s)
     v_t = lib.sqrt(mu ** 2 + lam0 ** 2 + LAMBDA_EPS ** 2)
     v_m = (mu ** 2 + lam0 * (lam0 + lam_i) + LAMBDA_EPS ** 2) / v_t
-    # tan(chi/2) = sin chi / (1 + cos chi) = mu / (v_T + lambda_0): smooth through hover
-    X = mu / (v_t + lam0)
+    # tan(chi/2) = sin chi / (1 + cos chi) = mu / (v_T + |lambda_0|), smooth through hover; |.|
+    # carries the same regularisation as v_T (a kink-free switch where the mean flow through the
+    # disk changes direction; for |lambda_0| >= 0.01 X changes by less than 5e-3 relative)
+    X = mu / (v_t + lib.sqrt(lam0 ** 2 + LAMBDA_EPS ** 2))
     return lam_i, v_t, v_m, X
 
 

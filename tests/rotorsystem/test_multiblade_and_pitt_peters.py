@@ -68,3 +68,38 @@ def test_inflow_alone_is_stable_at_every_skew(mu):
     lam = ca.SX.sym("lam", 3)
     J = ca.Function("J", [lam], [ca.jacobian(inflow_rate(lam, ca.DM([ct, 0.0, 0.0]), mu, 0.0), lam)])
     assert np.linalg.eigvals(np.asarray(J(lam0))).real.max() < 0.0
+
+
+@pytest.mark.parametrize("mu, alpha_s_deg", [(0.1, 16.0), (0.3, 16.0), (0.55, 16.0), (0.3, 4.0)])
+def test_inflow_is_symmetric_under_reflection_in_the_disk_plane(mu, alpha_s_deg):
+    """Reflection in the disk plane maps flow up through the disk with loads C onto flow down
+    through it with loads -C (lambda -> -lambda, alpha_s -> -alpha_s, in-plane flow unchanged);
+    the linear actuator disk must give the reflected inflow and rates. At the seed's 16 deg aft
+    tilt and low thrust the flow comes up through the disk (lambda_0 < 0), which is the case
+    where a skew angle atan(mu / lambda_0) > 90 deg broke this symmetry."""
+    alpha = np.radians(alpha_s_deg)
+    loads = np.array([0.002, 0.0003, -0.0002])
+    up = steady_inflow(loads, mu, alpha)
+    down = steady_inflow(-loads, mu, -alpha)
+    if alpha_s_deg == 16.0:
+        assert up[0] < 0.0  # the case of interest: flow up through the disk
+    # fixed points of the same contraction to round-off (200 averaged iterations)
+    assert np.abs(up + down).max() < 1e-12
+    lam = up + np.array([0.003, -0.002, 0.001])   # off the fixed point: the full rate
+    r_up = np.asarray(inflow_rate(ca.DM(lam), ca.DM(loads), mu, alpha)).ravel()
+    r_down = np.asarray(inflow_rate(ca.DM(-lam), ca.DM(-loads), mu, -alpha)).ravel()
+    assert np.abs(r_up + r_down).max() < 1e-12 * max(1.0, np.abs(r_up).max())
+
+
+@pytest.mark.parametrize("mu", [0.1, 0.3, 0.55])
+def test_inflow_alone_is_stable_with_the_flow_up_through_the_disk(mu):
+    """The seed's 16 deg aft tilt at low thrust: lambda_0 < 0, the wake above the disk; at fixed
+    loads the inflow still decays (with atan(mu / lambda_0) > 90 deg, 2 (1 - X^2) < 0)."""
+    alpha, ct = np.radians(16.0), 0.001
+    lam0 = steady_inflow([ct, 0.0, 0.0], mu, alpha)
+    assert lam0[0] < 0.0
+    lam = ca.SX.sym("lam", 3)
+    J = ca.Function("J", [lam], [ca.jacobian(inflow_rate(lam, ca.DM([ct, 0.0, 0.0]), mu, alpha), lam)])
+    assert np.linalg.eigvals(np.asarray(J(lam0))).real.max() < 0.0
+    _, _, _, X = flow_parameters(lam0[0], mu, alpha)
+    assert X < 1.0   # the skew angle that enters the gains is at most 90 deg
