@@ -37,7 +37,9 @@ from casrotor.rotorsystem.twisted import TwistedCollocation
 class RotorStabilityResult:
     """The rotor orbit, its Floquet result, the named modes, the rotor loads averaged over the
     period [C_T, C_c, C_s], the inflow states' orbit (dynamic inflow: times [rad] and states
-    (K, 3)), wall times [s] of the blade start and the rotor solve."""
+    (K, 3)), wall times [s] of the blade start and the rotor solve, and the ``route``:
+    "multiblade", "blade" (the model's frame) or "twisted" (one passage in blade coordinates,
+    whose model is the blade-frame one)."""
 
     model: object
     orbit: object
@@ -46,6 +48,7 @@ class RotorStabilityResult:
     mean_loads: np.ndarray
     inflow_orbit: dict
     wall_time_s: dict = field(default_factory=dict)
+    route: str = ""
 
     def mode(self, name: str):
         for m in self.modes:
@@ -54,7 +57,7 @@ class RotorStabilityResult:
         raise KeyError(f"no rotor mode {name!r}; modes: {[m.name for m in self.modes]}")
 
     def as_dict(self) -> dict:
-        return {"n_blades": self.model.n_blades, "inflow": self.model.inflow, "frame": self.model.frame,
+        return {"n_blades": self.model.n_blades, "inflow": self.model.inflow, "frame": self.route or self.model.frame,
                 "period_rad": self.orbit.period, "thrust_coefficient": float(self.mean_loads[0]),
                 "moment_coefficients": [float(self.mean_loads[1]), float(self.mean_loads[2])],
                 "periodicity_residual": self.orbit.periodicity_residual,
@@ -135,4 +138,4 @@ def rotor_stability_point(rotor, op, spec: BladeSpec = BladeSpec(), *, n_blades:
     t2 = time.perf_counter()
     loads = orbit_mean_loads(model, orbit)
     return RotorStabilityResult(model, orbit, floquet, modes, loads, inflow_orbit(model, orbit),
-                                {"blade_orbit": t1 - t0, "rotor": t2 - t1})
+                                {"blade_orbit": t1 - t0, "rotor": t2 - t1}, frame)

@@ -4,6 +4,8 @@ Files in the folder:
 - ``sweep.csv``: the tidy rows of every finished point (rewritten atomically after each point);
 - ``sweep_state.json``: the settings fingerprint and the finished points;
 - ``orbit_<branch>.npz``: the last converged orbit of each branch (warm start on resume);
+- ``inflow_orbit.csv`` (rotor-level sweeps with dynamic inflow): the inflow states' periodic
+  orbit of every finished point, tidy rows (casrotor.sweep.rotor_branch.INFLOW_ORBIT_COLUMNS);
 - ``.casrotor.lock`` while a run writes (casrotor.folder_lock): a second run into the same
   folder is refused with one line naming the holder.
 
@@ -33,6 +35,7 @@ from casrotor.sweep.continuation import CSV_COLUMNS as POINT_COLUMNS
 
 STATE = "sweep_state.json"
 CSV = "sweep.csv"
+SIDE_CSV = "inflow_orbit.csv"
 CSV_COLUMNS = POINT_COLUMNS + ("rotor", "casrotor_version")
 OLD_NAMES = {"mode": "label"}  # column renames since earlier versions: old -> new
 
@@ -50,8 +53,14 @@ def file_digest(path) -> str:
 class SweepStore:
     """Book-keeping of one sweep folder (see module docstring)."""
 
-    def __init__(self, folder: str, settings: dict, *, resume: bool = False, overwrite: bool = False):
+    def __init__(self, folder: str, settings: dict, *, resume: bool = False, overwrite: bool = False,
+                 point_columns: tuple = POINT_COLUMNS, side_columns: tuple | None = None):
+        """``point_columns``: the columns of a point's rows (the single blade's by default; the
+        rotor-level sweep's casrotor.sweep.rotor_branch.ROTOR_COLUMNS); ``side_columns``: those
+        of the rows of SIDE_CSV (None: no such file)."""
         self.folder = folder
+        self.columns = tuple(point_columns) + ("rotor", "casrotor_version")
+        self.side_columns = side_columns
         self.settings = json.loads(json.dumps(settings))  # plain JSON types, comparable
         try:
             os.makedirs(folder, exist_ok=True)
@@ -72,6 +81,7 @@ class SweepStore:
         state_path = os.path.join(folder, STATE)
         self.done: dict = {}
         self.rows: list = []
+        self.side_rows: list = []
         if os.path.exists(state_path) and not overwrite:
             if not resume:
                 raise InputError(f"{folder!r} already holds a sweep; use --resume to continue it "
@@ -89,9 +99,12 @@ class SweepStore:
             self.done = {k: list(v) for k, v in state.get("done", {}).items()}
             csv_path = os.path.join(folder, CSV)
             self.rows = [self._upgraded(r) for r in read_csv(csv_path)] if os.path.exists(csv_path) else []
+            side_path = os.path.join(folder, SIDE_CSV)
+            if self.side_columns is not None and os.path.exists(side_path):
+                self.side_rows = read_csv(side_path)
         elif overwrite:
             for name in os.listdir(folder):
-                if name == STATE or name == CSV or (name.startswith("orbit_") and name.endswith(".npz")):
+                if name in (STATE, CSV, SIDE_CSV) or (name.startswith("orbit_") and name.endswith(".npz")):
                     os.remove(os.path.join(folder, name))
 
     def _upgraded(self, row: dict) -> dict:
@@ -120,11 +133,11 @@ class SweepStore:
             return load_orbit(path), self.done[branch_key][-1]
         return None, None
 
-    def record(self, branch_key: str, value: float, rows: list, orbit=None) -> None:
-        """Save one finished point: orbit first, then CSV, then the state that names it done
-        (as one unit that an interrupt's hard exit waits for, casrotor.interrupts.critical).
-        Rows of the same point already in the CSV (written before a kill that came before the
-        state was) are replaced, never repeated."""
+    def record(self, branch_key: str, value: float, rows: list, orbit=None, side_rows=None) -> None:
+        """Save one finished point: orbit first, then CSV (and SIDE_CSV with ``side_rows``),
+        then the state that names it done (as one unit that an interrupt's hard exit waits for,
+        casrotor.interrupts.critical). Rows of the same point already in the CSV (written
+        before a kill that came before the state was) are replaced, never repeated."""
         meta = {"rotor": self.settings.get("rotor", ""), "casrotor_version": __version__}
         new = [r | meta for r in rows]
         same = {(_num(r["theta0_deg"]), _num(r["mu"])) for r in new}
@@ -132,7 +145,11 @@ class SweepStore:
             if orbit is not None:
                 save_orbit(self._orbit_path(branch_key), orbit)
             self.rows = [r for r in self.rows if (_num(r["theta0_deg"]), _num(r["mu"])) not in same] + new
-            write_csv(os.path.join(self.folder, CSV), self.rows, CSV_COLUMNS)
+            write_csv(os.path.join(self.folder, CSV), self.rows, self.columns)
+            if self.side_columns is not None:
+                self.side_rows = [r for r in self.side_rows
+                                  if (_num(r["theta0_deg"]), _num(r["mu"])) not in same] + list(side_rows or [])
+                write_csv(os.path.join(self.folder, SIDE_CSV), self.side_rows, self.side_columns)
             self.done.setdefault(branch_key, []).append(value)
             state = {"settings": self.settings, "done": self.done}
             write_text(os.path.join(self.folder, STATE), json.dumps(state, indent=1))
