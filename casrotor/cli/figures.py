@@ -5,6 +5,12 @@ overlay and correlation.
     casrotor figures --out seed_figures [--quick] [--data measured.csv]
                      [--workers N | --scheduler tcp://host:8786 | --serial]
     casrotor figures --from-csv seed_figures/seed_figures.csv --data measured.csv --out replot
+    casrotor figures --rotor-level --inflow dynamic [--blades N] [--frame F] --analyses rigid-flap-lag ...
+
+With --inflow dynamic (or --rotor-level) every branch also solves the whole rotor at each
+converged blade point (casrotor.seed.branch): the CSV gains the rows "rotor lag-1 regressing",
+... (fixed-frame names; frequency the rotating-frame one), the figures draw them as an extra
+curve set, and statements_rotor_<mode>.md judge the seed statements on each rotor lag mode.
 
 Exit status: 0 all points converged, 3 some points did not converge (they are gaps in the
 figures and converged=False rows in the CSV), 2 bad input.
@@ -15,7 +21,7 @@ from __future__ import annotations
 import argparse
 import sys
 
-from casrotor.cli import applicable, argtypes, options, paths
+from casrotor.cli import applicable, argtypes, options, paths, rotor_level
 
 # options that only a solving run uses: refused with --from-csv, which re-plots without solving
 SOLVE_ONLY = ("scheduler", "workers", "serial", "resume", "jit", "verbose", "no_mesh_check",
@@ -67,6 +73,7 @@ def register(subparsers) -> None:
     options.add_jit_option(p)
     p.add_argument("--resume", action="store_true",
                    help="reuse branches already finished in --out by an interrupted run with the same settings")
+    rotor_level.add_rotor_level_arguments(p)
     p.add_argument("--from-csv", default=None, metavar="FILE",
                    help="re-plot (and correlate) an earlier run's seed_figures.csv without solving (default: none, solve)")
     p.set_defaults(func=run)
@@ -85,6 +92,8 @@ def settings_from_args(args):
         changes["degree"] = args.degree
     if args.no_mesh_check:
         changes["mesh_check"] = False
+    if rotor_level.wants_rotor_level(args):
+        changes |= {"inflow": args.inflow, "rotor_level": True, "n_blades": args.blades, "frame": args.frame}
     if args.analyses or args.theories:
         changes["branches"] = None
         base = FigureSettings.quick() if args.quick else FigureSettings.full()
@@ -97,8 +106,12 @@ def validate(args) -> None:
     """Refusals before any solve: options that do not apply, unreadable input files, an
     --out that cannot be written."""
     if args.from_csv is not None:
-        applicable.refuse(args, SOLVE_ONLY, "--from-csv re-plots an earlier run's CSV without solving")
+        applicable.refuse(args, SOLVE_ONLY + ("rotor_level", "inflow", "blades", "frame"),
+                          "--from-csv re-plots an earlier run's CSV without solving (its rotor-level rows, "
+                          "if any, are drawn)")
         paths.input_text_file(args.from_csv, "--from-csv")
+    else:
+        rotor_level.check_rotor_level_options(args)
     if args.data is not None:
         paths.input_text_file(args.data, "--data")
     if args.rotor is not None:      # read here, not first in the workers after the run has started

@@ -3,7 +3,9 @@
 Figs. 6-8: one figure per theory, part (a) theta0 = 0 deg and (b) 3 deg, one curve per
 structural analysis. Figs. 9 and 10: theta0 = 0 resp. 3 deg, panels (a) flap-lag-torsion
 G = 1, (b) G = 0, (c) modified flap-lag-torsion, one curve per theory. An unconverged point is
-a gap in the curve with a cross on the axis, never a number.
+a gap in the curve with a cross on the axis, never a number. With rotor-level curves (issue 18,
+``figures --inflow dynamic``) every branch that has them also draws the rotor's three lag
+modes (regressing, collective, progressing) in its colour, thin, with their own markers.
 """
 
 from __future__ import annotations
@@ -40,11 +42,23 @@ def _legend_label(curve: Curve, label: str) -> str:
     return label + (f" ({', '.join(notes)})" if notes else "")
 
 
-def _draw(ax, curve: Curve, color, linestyle, label):
+# the rotor's lag modes: (line style, marker, legend word)
+ROTOR_STYLES = {"lag-1 regressing": ((0, (3, 1)), "s", "regr."), "lag-1 collective": ((0, (1, 1)), "^", "coll."),
+                "lag-1 progressing": ((0, (5, 2, 1, 2)), "v", "progr.")}
+
+
+def _rotor_lines(rotor_curves, key, color, label) -> list:
+    """Panel lines of the rotor lag modes of branch ``key`` (none without rotor curves)."""
+    return [(c.get(key), color, ROTOR_STYLES[m][0], f"{label}: rotor DI {ROTOR_STYLES[m][2]}", ROTOR_STYLES[m][1])
+            for m, c in (rotor_curves or {}).items() if c.get(key) is not None]
+
+
+def _draw(ax, curve: Curve, color, linestyle, label, marker="o"):
     y = curve.damping
     flagged = curve.flagged
-    ax.plot(curve.mu, y, color=color, linestyle=linestyle, marker="o", ms=2.5, lw=1.4,
-            label=_legend_label(curve, label))
+    thin = marker != "o"
+    ax.plot(curve.mu, y, color=color, linestyle=linestyle, marker=marker, ms=3.0 if thin else 2.5,
+            lw=0.9 if thin else 1.4, mfc="white" if thin else color, label=_legend_label(curve, label))
     if np.any(flagged):  # lag-mode tracking flagged (mode switch, frequency jump): open marker
         ax.plot(curve.mu[flagged], y[flagged], "o", mfc="white", mec=color, ms=6, zorder=4)
     split = np.isfinite(curve.partner) if curve.partner is not None else np.zeros(len(y), bool)
@@ -71,9 +85,9 @@ def _overlay(ax, measured, theta0_deg, settings, rpm):
 def _panel(ax, lines, title, measured, theta0, settings, rpm):
     """One panel: ``lines`` [(curve or None, color, linestyle, label)], the test data, axes."""
     drawn = 0
-    for c, color, ls, label in lines:
+    for c, color, ls, label, *marker in lines:
         if c is not None:
-            _draw(ax, c, color, ls, label)
+            _draw(ax, c, color, ls, label, *marker)
             drawn += 1
     _overlay(ax, measured, theta0, settings, rpm)
     ax.axhline(0.0, color="0.7", lw=0.8, zorder=0)
@@ -104,10 +118,11 @@ def _finish_figure(fig, axes, title, stem, formats, dpi) -> list:
 
 
 def plot_seed_figures(curves: dict, out_dir, settings: FigureSettings, rpm: float, measured=None,
-                      formats=("png", "pdf"), dpi=110) -> list:
+                      formats=("png", "pdf"), dpi=110, rotor_curves=None) -> list:
     """Draw Figs. 6-10 from ``curves`` ({(analysis, aero, theta0): Curve}) of the rotor at
     ``rpm`` [rev/min], with the ``measured`` points (casrotor.seed.testdata.TestData) that
-    match each panel's conditions; returns the files written."""
+    match each panel's conditions, and the ``rotor_curves`` ({rotor lag mode: curves},
+    casrotor.seed.curves.rotor_curve_sets) where there are; returns the files written."""
     files = []
     common = (f"alpha_s = {settings.alpha_s_deg:g} deg, R = {settings.coupling:g}, "
               f"{rpm:.0f} rpm, nominal rotor")
@@ -116,6 +131,8 @@ def plot_seed_figures(curves: dict, out_dir, settings: FigureSettings, rpm: floa
         for ax, part, theta0 in zip(axes, "ab", (0.0, 3.0)):
             lines = [(curves.get((a.key, aero, theta0)), a.color, a.linestyle, a.label)
                      for a in ANALYSES + EXTRA_ANALYSES]
+            lines += [ln for a in ANALYSES + EXTRA_ANALYSES
+                      for ln in _rotor_lines(rotor_curves, (a.key, aero, theta0), a.color, a.label)]
             _panel(ax, lines, f"({part}) theta0 = {theta0:g} deg", measured, theta0, settings, rpm)
         name = THEORY_FIGURE[aero]
         title = f"Fig. {name[3:]} (casrotor): structural modelling, {THEORY_LABELS[aero]}; {common}"
@@ -123,8 +140,11 @@ def plot_seed_figures(curves: dict, out_dir, settings: FigureSettings, rpm: floa
     for theta0, name in COLLECTIVE_FIGURE.items():
         fig, axes = plt.subplots(1, 3, figsize=(13.0, 4.0))
         for ax, part, key in zip(axes, "abc", AERO_PANELS):
+            theories = THEORIES + tuple(t for t in EXTRA_THEORIES if t in settings.theories)
             lines = [(curves.get((key, aero, theta0)), *THEORY_STYLES[aero], THEORY_LABELS[aero])
-                     for aero in THEORIES + tuple(t for t in EXTRA_THEORIES if t in settings.theories)]
+                     for aero in theories]
+            lines += [ln for aero in theories for ln in _rotor_lines(
+                rotor_curves, (key, aero, theta0), THEORY_STYLES[aero][0], THEORY_LABELS[aero])]
             _panel(ax, lines, f"({part}) {ANALYSIS_BY_KEY[key].label}", measured, theta0, settings, rpm)
         title = (f"Fig. {name[3:]} (casrotor): aerodynamic modelling, theta0 = {theta0:g} deg; "
                  f"{common}")

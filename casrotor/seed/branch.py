@@ -3,6 +3,12 @@ of one analysis x theory x collective, as plain data that a worker process sends
 
 An unconverged point is recorded (converged=False, NaN numbers, the solver's message), never
 raised: it becomes a gap in the figures.
+
+A rotor-level branch (``spec.rotor_level``, issue 18) continues the blade the same way and, at
+every converged blade point, solves the whole rotor from that orbit (casrotor.sweep.
+rotor_branch); its modes are added to the point's with labels ROTOR_PREFIX + the fixed-frame
+name ("rotor lag-1 regressing", ...), frequency the rotating-frame one, no mesh check (NaN).
+A point whose rotor fails keeps its blade modes and says so in its message.
 """
 
 from __future__ import annotations
@@ -15,6 +21,7 @@ import time
 from dataclasses import asdict
 
 from casrotor.errors import ConvergenceError
+from casrotor.seed.curves import ROTOR_PREFIX
 from casrotor.seed.settings import BranchSpec
 
 
@@ -83,11 +90,15 @@ def solve_branch(spec: BranchSpec) -> dict:
                                            theta0_deg=spec.theta0_deg, coupling=spec.coupling,
                                            G=spec.G or 0.0)
         blade = BladeSpec(spec.structure, spec.aero, SpanwiseMesh(spec.elements, spec.gauss_points))
-        branch = continuation(rotor, base, "mu", list(spec.mus), blade=blade,
-                              method=branch_method(spec), on_point=_progress(spec))
         coarse = branch_method(spec, max(4, spec.intervals // 2)) if spec.mesh_check else None
-        for pt in branch.points:
-            out["points"].append(point_record(pt, rotor, spec, blade, coarse))
+        if spec.rotor_level:
+            for rp in _rotor_points(rotor, base, blade, spec):
+                out["points"].append(rotor_point_record(rp, point_record(rp.blade, rotor, spec, blade, coarse)))
+        else:
+            branch = continuation(rotor, base, "mu", list(spec.mus), blade=blade,
+                                  method=branch_method(spec), on_point=_progress(spec))
+            for pt in branch.points:
+                out["points"].append(point_record(pt, rotor, spec, blade, coarse))
     except Exception as exc:  # noqa: BLE001 - recorded, the other branches go on
         out["error"] = f"{type(exc).__name__}: {exc}"
         done = {p["mu"] for p in out["points"]}
@@ -97,6 +108,30 @@ def solve_branch(spec: BranchSpec) -> dict:
         out["points"].sort(key=lambda p: p["mu"])
     out["wall_time_s"] = time.perf_counter() - start
     return out
+
+
+def _rotor_points(rotor, base, blade, spec: BranchSpec) -> list:
+    """The branch's RotorBranchPoints (casrotor.sweep.rotor_branch.rotor_continuation)."""
+    from casrotor.sweep.rotor_branch import RotorSettings, rotor_continuation
+    progress = _progress(spec)
+    return rotor_continuation(rotor, base, "mu", list(spec.mus), blade=blade,
+                              settings=RotorSettings(spec.n_blades, spec.inflow, spec.frame),
+                              method=branch_method(spec), on_point=lambda rp: progress(rp.blade))
+
+
+def rotor_point_record(rp, record: dict) -> dict:
+    """The blade point's ``record`` with the rotor's modes of RotorBranchPoint ``rp`` added
+    (labels ROTOR_PREFIX + fixed-frame name; accuracy NaN: no mesh check of the rotor)."""
+    if rp.result is None:
+        if record["converged"]:
+            record["message"] = rp.message
+        return record
+    record["modes"] = record["modes"] + [
+        {"label": ROTOR_PREFIX + m.name, "damping_per_s": float(m.damping_per_s),
+         "frequency_per_rev": math.nan if m.rotating_frequency_per_rev is None else float(m.rotating_frequency_per_rev),
+         "accuracy_per_s": math.nan} for m in rp.result.modes]
+    record["rotor_thrust_coefficient"] = float(rp.result.mean_loads[0])
+    return record
 
 
 def failed_point(mu, message) -> dict:

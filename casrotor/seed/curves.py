@@ -21,6 +21,9 @@ CSV_COLUMNS = ("analysis", "structure", "G", "aero", "theta0_deg", "alpha_s_deg"
                "periodicity_residual", "eigen_closure", "thrust_coefficient", "converged",
                "tracking", "method", "message")
 CSV_NAME = "seed_figures.csv"
+# rotor-level rows (casrotor.seed.branch, issue 18): ROTOR_PREFIX + the fixed-frame name
+ROTOR_PREFIX = "rotor "
+ROTOR_LAG_MODES = ("lag-1 regressing", "lag-1 collective", "lag-1 progressing")
 
 
 def _blank(v):
@@ -84,9 +87,9 @@ class Curve:
         return np.array([bool(flags_for(t, "lag-1")) for t in self.tracking]) & np.isfinite(self.damping)
 
 
-def _lag_points(rows):
-    """Per branch key: [(mu, damping, frequency, accuracy, tracking)] of the lag-1 rows, every
-    mu seen, and {(key, mu): [(label, damping, frequency)]} of all lag-kind modes."""
+def _lag_points(rows, label="lag-1"):
+    """Per branch key: [(mu, damping, frequency, accuracy, tracking)] of the rows of ``label``,
+    every mu seen, and {(key, mu): [(label, damping, frequency)]} of all lag-kind modes."""
     acc: dict = {}
     seen: dict = {}
     lag_rows: dict = {}
@@ -96,7 +99,7 @@ def _lag_points(rows):
         if str(r["label"]).startswith("lag-") and r["damping_per_s"] not in ("", None):
             lag_rows.setdefault((key, float(r["mu"])), []).append(
                 (r["label"], float(r["damping_per_s"]), float(r["frequency_per_rev"])))
-        if r["label"] != "lag-1":
+        if r["label"] != label:
             continue
         ok = str(r["converged"]) in ("True", "true", "1")
         d = float(r["damping_per_s"]) if ok and r["damping_per_s"] != "" else math.nan
@@ -106,10 +109,15 @@ def _lag_points(rows):
     return acc, seen, lag_rows
 
 
-def curves_from_rows(rows) -> dict:
+def curves_from_rows(rows, label: str = "lag-1") -> dict:
     """{(analysis, aero, theta0_deg): Curve} of the lag mode ("lag-1") from tidy rows (as
-    written, or as read back from the CSV as strings)."""
-    acc, seen, lag_rows = _lag_points(rows)
+    written, or as read back from the CSV as strings). Another ``label`` (a rotor-level mode,
+    "rotor lag-1 regressing", casrotor.seed.branch.ROTOR_PREFIX): the curves of the branches
+    that have rows of that label (no split partners: the rotor names each mode once)."""
+    acc, seen, lag_rows = _lag_points(rows, label)
+    if label != "lag-1":
+        seen = {k: v for k, v in seen.items() if k in acc}
+        lag_rows = {}
     for key, mus in seen.items():  # a converged point without a mode labelled lag-1: a gap
         have = {p[0] for p in acc.get(key, [])}
         for mu in sorted(mus - have):
@@ -122,6 +130,13 @@ def curves_from_rows(rows) -> dict:
         out[key] = Curve(key[0], key[1], key[2], arr[:, 0], arr[:, 1], arr[:, 2], arr[:, 3],
                          tuple(p[4] for p in pts), partner)
     return out
+
+
+def rotor_curve_sets(rows) -> dict:
+    """{fixed-frame lag mode name: {(analysis, aero, theta0_deg): Curve}} of the rotor-level
+    rows (only the modes that have rows)."""
+    sets = {m: curves_from_rows(rows, ROTOR_PREFIX + m) for m in ROTOR_LAG_MODES}
+    return {m: c for m, c in sets.items() if c}
 
 
 def _split_partner(lag_modes, frequency) -> float:

@@ -12,7 +12,7 @@ from dataclasses import asdict
 
 from casrotor.io import write_csv, write_text
 from casrotor.seed.branch import rotor_rpm
-from casrotor.seed.curves import CSV_NAME, curves_from_rows
+from casrotor.seed.curves import CSV_NAME, curves_from_rows, rotor_curve_sets
 from casrotor.seed.settings import FigureSettings
 from casrotor.seed.statements import evaluate_statements, statements_markdown
 
@@ -84,8 +84,9 @@ def finish_outputs(out_dir, settings, rows, measured=None, *, formats=("png", "p
     re-plot an earlier CSV with new test data)."""
     from casrotor.plots.seed_figures import plot_seed_figures
     curves = curves_from_rows(rows)
+    rotor_curves = rotor_curve_sets(rows)
     rpm = rotor_rpm(settings.rotor)
-    files = plot_seed_figures(curves, out_dir, settings, rpm, measured, formats=formats)
+    files = plot_seed_figures(curves, out_dir, settings, rpm, measured, formats=formats, rotor_curves=rotor_curves)
     manifest = {"casrotor_figures": "seed Figs. 6-10 (Barwey and Gaonkar 1994)",
                 "versions": versions(), "settings": asdict(settings),
                 "rotor": {"file": settings.rotor or "experimental_rotor (nominal)",
@@ -98,6 +99,14 @@ def finish_outputs(out_dir, settings, rows, measured=None, *, formats=("png", "p
     manifest["files"] += ["statements.csv", "statements.md"]
     manifest["statements"] = {v: sum(r["verdict"] == v for r in statements)
                               for v in sorted({r["verdict"] for r in statements})}
+    for mode, mode_curves in rotor_curves.items():   # the same statements judged on each rotor lag mode
+        judged = evaluate_statements(mode_curves)
+        stem = "statements_rotor_" + mode.replace(" ", "_")
+        write_csv(os.path.join(out_dir, stem + ".csv"), judged, STATEMENT_COLUMNS, ignore_extra=True)
+        write_text(os.path.join(out_dir, stem + ".md"), statements_markdown(judged))
+        manifest["files"] += [stem + ".csv", stem + ".md"]
+        manifest.setdefault("rotor_statements", {})[mode] = {
+            v: sum(r["verdict"] == v for r in judged) for v in sorted({r["verdict"] for r in judged})}
     if measured is not None:
         corr = correlation_table(curves, measured, settings)
         write_csv(os.path.join(out_dir, "correlation.csv"), corr, CORRELATION_COLUMNS, ignore_extra=True)

@@ -89,8 +89,17 @@ class FigureSettings:
     branches: tuple | None = None  # explicit (analysis, theory) pairs; None: the product
     verbose: bool = False  # one progress line per point on stderr
     jit: bool = False
+    # the whole rotor as an extra curve set (issue 18): "dynamic" solves, at every converged
+    # blade point, the rotor of ``n_blades`` (None: the rotor file's) with Pitt-Peters inflow
+    # by the route ``frame`` (casrotor.rotorsystem.stability); "uniform": the blade alone
+    inflow: str = "uniform"
+    n_blades: int | None = None
+    frame: str | None = None
+    rotor_level: bool = False   # the rotor also with uniform inflow (N copies of the blade)
 
     def __post_init__(self):
+        if self.inflow not in ("uniform", "dynamic"):
+            raise InputError(f"inflow must be uniform or dynamic, got {self.inflow!r}")
         if self.branches is not None:
             object.__setattr__(self, "branches", tuple(tuple(b) for b in self.branches))
             for b in self.branches:
@@ -143,8 +152,20 @@ class FigureSettings:
                                         self.alpha_s_deg, self.coupling, tuple(self.mus),
                                         self.intervals or default_intervals(aero), self.degree, self.scheme,
                                         self.max_iter, *self.spanwise(aero), self.mesh_check,
-                                        self.rotor, self.verbose, self.jit))
+                                        self.rotor, self.verbose, self.jit, *self.rotor_fields()))
         return sorted(specs, key=lambda s: -s.cost_estimate())
+
+    def rotor_fields(self) -> tuple:
+        """(inflow, n_blades, frame) of each BranchSpec: ("uniform", 0, None) for the blade
+        alone; n_blades 0 there, else the given count or the rotor file's (resolved here so
+        the branch files name it)."""
+        if self.inflow == "uniform" and not self.rotor_level:
+            return ("uniform", 0, None)
+        if self.n_blades:
+            return (self.inflow, int(self.n_blades), self.frame)
+        from casrotor.rotor import load_rotor
+        rotor = load_rotor(self.rotor) if self.rotor else load_rotor()
+        return (self.inflow, int(rotor.geometry.n_blades), self.frame)
 
 
 @dataclass(frozen=True)
@@ -169,6 +190,13 @@ class BranchSpec:
     rotor: str | None
     verbose: bool = False
     jit: bool = False
+    inflow: str = "uniform"     # "dynamic" (or n_blades > 0): also the whole rotor at each point
+    n_blades: int = 0           # 0: the blade alone
+    frame: str | None = None
+
+    @property
+    def rotor_level(self) -> bool:
+        return self.n_blades > 0
 
     @property
     def key(self) -> tuple:
@@ -178,4 +206,5 @@ class BranchSpec:
         """A rough relative cost, used only to order the branches (most expensive first)."""
         aero = {"linear": 1.0, "quasisteady": 2.5, "dynamic-stall": 8.0, "beddoes-leishman": 5.0}[self.aero]
         struct = 0.15 if self.structure == "rigid-flap-lag" else 1.0
-        return aero * struct * len(self.mus) * (1.5 if self.mesh_check else 1.0)
+        rotor = 3.0 if self.rotor_level else 1.0
+        return aero * struct * rotor * len(self.mus) * (1.5 if self.mesh_check else 1.0)

@@ -16,12 +16,16 @@ from casrotor.seed.settings import ALL_THEORIES, ANALYSES, EXTRA_ANALYSES, Branc
 def spec_id(spec: dict) -> str:
     """What identifies a branch's numbers (progress output excluded; ``jit`` included: the
     compiled equations agree only to ~1e-9)."""
-    return json.dumps({k: v for k, v in spec.items() if k != "verbose"}, sort_keys=True,
-                      default=list)
+    # the rotor-level fields only when set, so branch files written before they existed resume
+    blade_alone = {"inflow": "uniform", "n_blades": 0, "frame": None}
+    return json.dumps({k: v for k, v in spec.items()
+                       if k != "verbose" and not (k in blade_alone and v == blade_alone[k])},
+                      sort_keys=True, default=list)
 
 
 def branch_file(spec: BranchSpec) -> str:
-    return f"{spec.analysis}_{spec.aero}_theta{spec.theta0_deg:g}.json"
+    rotor = f"_rotor{spec.n_blades}_{spec.inflow}" if spec.rotor_level else ""
+    return f"{spec.analysis}_{spec.aero}_theta{spec.theta0_deg:g}{rotor}.json"
 
 
 def save_branch(out_dir, spec: BranchSpec, outcome: dict) -> None:
