@@ -45,14 +45,14 @@ def main(argv=None):
         res = rotor_stability_point(ROTOR, op, SPEC, inflow="uniform", frame="blade", method=METHOD, blade_orbit=orbit)
         rm = np.linalg.eigvals(res.floquet.monodromy)
         print(f"frozen inflow, {name}: max |rotor - blade multiplier| = {nearest(blade_mult, rm):.2e}")
-    res = rotor_stability_point(ROTOR, HOVER, SPEC, inflow="dynamic", method=METHOD)
+    res = rotor_stability_point(ROTOR, HOVER, SPEC, inflow="dynamic", frame="multiblade", method=METHOD)
     m, o = res.model, res.orbit
     X = ca.SX.sym("X", m.n_x)
     eigs = np.linalg.eigvals(np.asarray(ca.Function("J", [X], [ca.jacobian(m.rhs(X, 0.0, o.z, o.p), X)])(o.x_nodes[0])))
     etas = [-md.damping_per_s / ROTOR.rotor_speed_rad_s + 1j * md.fixed_frequency_per_rev for md in res.modes]
     print(f"hover, dynamic inflow: max |Floquet exponent - multiblade eigenvalue| = {nearest(etas, eigs):.2e} "
           f"(orbit spread {np.ptp(o.x_dense, axis=0).max():.1e})")
-    passage = rotor_stability_point(ROTOR, FORWARD, SPEC, inflow="dynamic", method=METHOD)
+    passage = rotor_stability_point(ROTOR, FORWARD, SPEC, inflow="dynamic", frame="multiblade", method=METHOD)
     full = rotor_stability_point(ROTOR, FORWARD, SPEC, inflow="dynamic", frame="blade", method=METHOD)
     mp = np.linalg.eigvals(passage.floquet.monodromy) ** 3
     mf = np.linalg.eigvals(full.floquet.monodromy)

@@ -38,7 +38,8 @@ def add_rotor_level_arguments(parser) -> None:
     g.add_argument("--frame", choices=ROUTES, default=None,
                    help="multiblade: one blade passage in multiblade coordinates (identical blades); twisted: "
                         "one passage in blade coordinates (odd N, dynamic inflow, collocation; cheaper for "
-                        "large blades); blade: the whole revolution (default: multiblade)")
+                        "large blades); blade: the whole revolution (default: twisted for odd N with dynamic "
+                        "inflow and collocation, else multiblade)")
 
 
 def wants_rotor_level(args) -> bool:

@@ -4,12 +4,14 @@ modes named in multiblade coordinates.
     res = rotor_stability_point(rotor, op, BladeSpec(), n_blades=3, inflow="dynamic")
     res.mode("lag-1 regressing").damping_per_s
 
-Routes (docs/theory/rotor_level.md): identical blades are analysed in the multiblade frame over
-one blade passage (two for even N), whose monodromy is that of the passage with the blade
-permutation (casrotor.rotorsystem.passage); dissimilar blades (``offsets``) over the full
-revolution in blade coordinates (``frame="blade"`` forces that route for identical blades too);
-``frame="twisted"``: one passage in blade coordinates with x(Delta) = P x(0)
-(casrotor.rotorsystem.twisted; odd N, dynamic inflow, collocation).
+Routes (docs/theory/rotor_level.md): identical blades over one blade passage, whose monodromy
+is that of the passage with the blade permutation (casrotor.rotorsystem.passage), either in
+blade coordinates with x(Delta) = P x(0) (``frame="twisted"``, casrotor.rotorsystem.twisted;
+odd N, dynamic inflow, collocation: the default there, its point blocks stay those of the
+blades) or in the multiblade frame (``"multiblade"``, one passage for odd N, two for even N;
+the default otherwise, dense (N n)^2 point blocks); dissimilar blades (``offsets``) over the
+full revolution in blade coordinates (``frame="blade"`` forces that route for identical blades
+too). ``default_route`` chooses.
 """
 
 from __future__ import annotations
@@ -113,13 +115,23 @@ def _twisted_passage(rotor, spec, n_blades, inflow, op, method, blade_orbit):
     return model, orbit, floquet, replace(model, frame="multiblade")
 
 
+def default_route(n_blades: int, inflow: str, method, offsets=None) -> str:
+    """The route when none is given (module docstring): "blade" for dissimilar blades,
+    "twisted" for odd N with dynamic inflow and collocation, else "multiblade"."""
+    if offsets:
+        return "blade"
+    if inflow == "dynamic" and n_blades % 2 == 1 and isinstance(method, Collocation):
+        return "twisted"
+    return "multiblade"
+
+
 def rotor_stability_point(rotor, op, spec: BladeSpec = BladeSpec(), *, n_blades: int = 3, inflow: str = "dynamic",
                           frame: str | None = None, offsets=None, method=None, blade_orbit=None):
     """Solve the rotor's periodic orbit at ``op`` and its Floquet modes. ``method``: a periodic
     method of the blade's period (Collocation meshes are scaled to the rotor period);
     ``blade_orbit``: a solved single-blade orbit to start from (else solved here)."""
     method = default_collocation(spec.aero) if method is None else method
-    frame = frame or ("blade" if offsets else "multiblade")
+    frame = frame or default_route(n_blades, inflow, method, offsets)
     t0 = time.perf_counter()
     blade = blade_model(rotor, spec)
     if blade_orbit is None:

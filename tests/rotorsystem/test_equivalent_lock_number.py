@@ -47,7 +47,8 @@ def _closed_form(rotor, structure, v_m):
 @pytest.mark.parametrize("theta0_deg", [5.0, 8.0])
 def test_quasi_static_inflow_flap_damping_matches_the_equivalent_lock_number(theta0_deg):
     op = OperatingPoint.from_degrees(mu=0.0, theta0_deg=theta0_deg, coupling=0.0)
-    res = rotor_stability_point(ROTOR, op, BladeSpec(), inflow="dynamic", method=Collocation(intervals=42))
+    res = rotor_stability_point(ROTOR, op, BladeSpec(), inflow="dynamic", frame="multiblade",
+                                method=Collocation(intervals=42))
     model, orbit = res.model, res.orbit
     X = ca.SX.sym("X", model.n_x)
     A = np.asarray(ca.Function("J", [X], [ca.jacobian(model.rhs(X, 0.0, orbit.z, orbit.p), X)])(orbit.x_nodes[0]))

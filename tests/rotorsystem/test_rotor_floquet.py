@@ -56,7 +56,7 @@ def test_frozen_inflow_rotor_contains_each_blade_exponent_once_per_blade(op):
 
 
 def test_hover_multiblade_system_is_time_invariant_and_its_eigenvalues_are_the_exponents():
-    res = rotor_stability_point(ROTOR, HOVER, SPEC, inflow="dynamic", method=METHOD)
+    res = rotor_stability_point(ROTOR, HOVER, SPEC, inflow="dynamic", frame="multiblade", method=METHOD)
     model, orbit = res.model, res.orbit
     assert model.frame == "multiblade" and model.period == pytest.approx(TWO_PI / 3)
     # the fixed-frame orbit is an equilibrium (the IPOPT tolerance is 1e-10)
@@ -75,7 +75,7 @@ def test_hover_multiblade_system_is_time_invariant_and_its_eigenvalues_are_the_e
 
 
 def test_one_passage_analysis_equals_the_revolution():
-    passage = rotor_stability_point(ROTOR, FORWARD, SPEC, inflow="dynamic", method=METHOD)
+    passage = rotor_stability_point(ROTOR, FORWARD, SPEC, inflow="dynamic", frame="multiblade", method=METHOD)
     full = rotor_stability_point(ROTOR, FORWARD, SPEC, inflow="dynamic", frame="blade", method=METHOD)
     assert passage.model.period == pytest.approx(TWO_PI / 3) and full.model.period == pytest.approx(TWO_PI)
     # Lambda_revolution = Lambda_passage^3; both are discretisations of the same Floquet
@@ -121,7 +121,8 @@ def test_dissimilar_blade_breaks_the_symmetry_and_the_revolution_route_solves_it
 def test_collocation_and_shooting_agree_on_the_rotor_lag_damping():
     from casrotor.periodic.shooting import Shooting
     blade_orbit = _blade_orbit(FORWARD)
-    col = rotor_stability_point(ROTOR, FORWARD, SPEC, inflow="dynamic", method=METHOD, blade_orbit=blade_orbit)
+    col = rotor_stability_point(ROTOR, FORWARD, SPEC, inflow="dynamic", frame="multiblade", method=METHOD,
+                                blade_orbit=blade_orbit)
     sho = rotor_stability_point(ROTOR, FORWARD, SPEC, inflow="dynamic", method=Shooting(), blade_orbit=blade_orbit)
     # the issue's bound, 1e-4 1/s (both methods are ~1e-9 accurate on this smooth problem)
     for name in ("lag-1 regressing", "lag-1 collective", "lag-1 progressing"):
@@ -150,7 +151,7 @@ def test_twisted_passage_in_blade_coordinates_equals_the_multiblade_passage():
     """One passage in blade coordinates with x(Delta) = P x(0) (block-sparse equations) gives
     the multiblade route's rotor modes: same mesh, same Floquet problem, different coordinates
     (collocation error of linear aerodynamics, ~1e-10, against the 1e-8 bound)."""
-    mb = rotor_stability_point(ROTOR, FORWARD, SPEC, inflow="dynamic", method=METHOD)
+    mb = rotor_stability_point(ROTOR, FORWARD, SPEC, inflow="dynamic", frame="multiblade", method=METHOD)
     tw = rotor_stability_point(ROTOR, FORWARD, SPEC, inflow="dynamic", frame="twisted", method=METHOD)
     assert tw.model.frame == "blade" and tw.orbit.period == pytest.approx(TWO_PI / 3)
     mm, mt = _multipliers(mb), _multipliers(tw)
