@@ -1,9 +1,11 @@
 """Cost of one rotor-level stability point against the single blade (issue 18 targets).
 
-Prints, for each blade model: its state count, the rotor's, the wall time of a warm single-blade
-point (orbit + Floquet, the model and solver already built), of a warm rotor point by the
-one-passage multiblade route (same start: the blade's solved orbit), their ratio, the one-off
-build times, and the peak resident memory of the process.
+Prints, for each blade model: its state count, the rotor's, the wall and CPU time of a warm
+single-blade point (orbit from the zero state + Floquet, the model and solver already built), of
+a warm rotor point by the chosen one-passage route (default: twisted, the default route of
+casrotor.rotorsystem.stability for odd N; start: the blade's solved orbit), their ratios, the
+one-off build times, and the peak resident memory of the process. Phase by phase:
+scripts/rotor_level_profile.py.
 
     .venv/bin/python scripts/rotor_level_cost.py [--structure S] [--aero A] [--mu MU] [--inflow I]
 """
@@ -25,11 +27,11 @@ from casrotor.rotorsystem.stability import rotor_stability_point
 
 
 def _blade_point(model, op, method, guess=None):
-    start = time.perf_counter()
+    start, cpu = time.perf_counter(), time.process_time()
     problem = periodic_problem(model, op)
     orbit = method.solve(problem, guess)
     floquet = analyse_orbit(model, problem, orbit)
-    return orbit, floquet, time.perf_counter() - start
+    return orbit, floquet, (time.perf_counter() - start, time.process_time() - cpu)
 
 
 def main(argv=None):
@@ -42,7 +44,7 @@ def main(argv=None):
     ap.add_argument("--inflow", default="dynamic")
     ap.add_argument("--blades", type=int, default=3)
     ap.add_argument("--repeat", type=int, default=2)
-    ap.add_argument("--frame", default="multiblade", choices=("multiblade", "twisted", "blade"),
+    ap.add_argument("--frame", default="twisted", choices=("multiblade", "twisted", "blade"),
                     help="rotor route: one passage in the multiblade frame, one passage in blade coordinates "
                          "(twisted boundary condition), or the whole revolution in blade coordinates")
     args = ap.parse_args(argv)
@@ -61,17 +63,19 @@ def main(argv=None):
     build_rotor = time.perf_counter() - t
     rotor_times = []
     for _ in range(args.repeat):
-        t = time.perf_counter()
+        t, c = time.perf_counter(), time.process_time()
         res = rotor_stability_point(rotor, op, spec, n_blades=args.blades, inflow=args.inflow, method=method,
                                     blade_orbit=orbit, frame=args.frame)
-        rotor_times.append(time.perf_counter() - t)
-    tb, tr = min(blade_times), min(rotor_times)
+        rotor_times.append((time.perf_counter() - t, time.process_time() - c))
+    tb, tr = min(t[0] for t in blade_times), min(t[0] for t in rotor_times)
+    cb, cr = min(t[1] for t in blade_times), min(t[1] for t in rotor_times)
     rss = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
     print(f"blade {spec.structure} / {spec.aero}: {model.n_x} states; rotor {args.blades} blades, "
           f"{args.inflow} inflow, route {args.frame}: {res.model.n_x} states, period {res.orbit.period:.4f} rad, "
           f"collocation N = {res.orbit.method.intervals} per rotor period (blade: {method.intervals} per rev)")
-    print(f"warm point [s]: blade {tb:.3f} (of {np.round(blade_times, 3).tolist()}), rotor {tr:.3f} "
-          f"(of {np.round(rotor_times, 3).tolist()}); ratio rotor/blade {tr / tb:.2f}")
+    print(f"warm point wall [s]: blade {tb:.3f}, rotor {tr:.3f}; ratio rotor/blade {tr / tb:.2f}")
+    print(f"warm point CPU [s]: blade {cb:.3f}, rotor {cr:.3f}; ratio rotor/blade {cr / cb:.2f}; with the "
+          f"blade orbit the rotor starts from: {(cr + cb) / cb:.2f}")
     print(f"first (build + solve) [s]: blade {build_blade:.1f}, rotor {build_rotor:.1f}; "
           f"rotor IPOPT iterations {res.orbit.stats.get('iterations')}; peak RSS {rss:.0f} MB")
     for m in res.modes:

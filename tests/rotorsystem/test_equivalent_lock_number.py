@@ -44,7 +44,9 @@ def _closed_form(rotor, structure, v_m):
     return 1 - I_b ** 2 / I_a * s / (1 + s * I_c), 1 - J_b ** 2 / I_a * s0 / (1 + s0 * J_c)
 
 
-@pytest.mark.parametrize("theta0_deg", [5.0, 8.0])
+# 8 deg in the default run (the docs' table); 5 deg, the same closed form at another thrust
+# (and inflow, so another mass flow v_m), in the slow run: it adds ~4-9 s on a loaded machine
+@pytest.mark.parametrize("theta0_deg", [pytest.param(5.0, marks=pytest.mark.slow), 8.0])
 def test_quasi_static_inflow_flap_damping_matches_the_equivalent_lock_number(theta0_deg):
     op = OperatingPoint.from_degrees(mu=0.0, theta0_deg=theta0_deg, coupling=0.0)
     res = rotor_stability_point(ROTOR, op, BladeSpec(), inflow="dynamic", frame="multiblade",
