@@ -17,7 +17,8 @@ import math
 from dataclasses import dataclass
 
 from casrotor.errors import ConvergenceError, ModeNotFound
-from casrotor.sweep.continuation import BranchPoint, continuation, degrees_clean
+from casrotor.sweep import continuation as blade_branch  # module, so that a patched continuation is seen
+from casrotor.sweep.continuation import BranchPoint, degrees_clean
 
 ROTOR_COLUMNS = ("structure", "G", "aero", "method", "theta0_deg", "alpha_s_deg", "coupling", "mu",
                  "n_blades", "inflow", "frame", "label", "family", "sense", "damping_per_s",
@@ -77,8 +78,8 @@ def rotor_continuation(rotor, base, parameter: str, values, *, blade, settings: 
         if on_point is not None:
             on_point(points[-1])
 
-    continuation(rotor, base, parameter, values, blade=blade, method=method, guess=guess, last_value=last_value,
-                 on_point=at_blade_point, progress=progress)
+    blade_branch.continuation(rotor, base, parameter, values, blade=blade, method=method, guess=guess,
+                              last_value=last_value, on_point=at_blade_point, progress=progress)
     return points
 
 
