@@ -161,3 +161,14 @@ def test_twisted_passage_in_blade_coordinates_equals_the_multiblade_passage():
         assert a.name == b.name
         assert abs(a.damping_per_s - b.damping_per_s) < 1e-8
         assert abs(a.fixed_frequency_per_rev - b.fixed_frequency_per_rev) < 1e-8
+
+
+def test_default_route_is_the_twisted_passage_where_it_applies():
+    from casrotor.periodic.shooting import Shooting
+    from casrotor.rotorsystem.stability import default_route
+    assert default_route(3, "dynamic", Collocation()) == "twisted"
+    assert default_route(5, "dynamic", Collocation()) == "twisted"
+    assert default_route(4, "dynamic", Collocation()) == "multiblade"    # even N: two passages
+    assert default_route(3, "uniform", Collocation()) == "multiblade"    # the unknown mean inflow
+    assert default_route(3, "dynamic", Shooting()) == "multiblade"
+    assert default_route(3, "dynamic", Collocation(), {0: {"theta0": 0.01}}) == "blade"
