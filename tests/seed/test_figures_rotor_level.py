@@ -9,7 +9,8 @@ from dataclasses import asdict
 import pytest
 
 from casrotor.seed import FigureSettings, curves_from_rows, run_figures
-from casrotor.seed.curves import ROTOR_LAG_MODES, ROTOR_PREFIX, rotor_curve_sets
+from casrotor.seed.branch import solve_branch
+from casrotor.seed.curves import ROTOR_LAG_MODES, ROTOR_PREFIX, outcome_rows, rotor_curve_sets
 from casrotor.seed.store import spec_id
 from casrotor.sweep.executors import SerialExecutor
 
@@ -25,7 +26,7 @@ def _rows(path):
 def runs(tmp_path_factory):
     out = tmp_path_factory.mktemp("figs")
     quiet = dict(executor=SerialExecutor(), log=lambda s: None, formats=("png",))  # PDFs: other tests
-    blade = run_figures(str(out / "blade"), FigureSettings.quick(**TINY), **quiet)
+    blade = solve_branch(FigureSettings.quick(**TINY).branch_specs()[0])   # the blade alone, no figures
     rotor = run_figures(str(out / "rotor"), FigureSettings.quick(**TINY, inflow="dynamic"), **quiet)
     return out, blade, rotor
 
@@ -51,8 +52,8 @@ def test_the_blade_curve_is_the_same_with_and_without_the_rotor(runs):
     """The rotor is solved from each converged blade point and must not disturb the blade's
     continuation: the isolated blade's lag-1 curve of both runs is the same computation
     (bit-identical up to the order of floating-point work, 1e-12 1/s)."""
-    out, _, _ = runs
-    a = curves_from_rows(_rows(out / "blade" / "seed_figures.csv"))[("rigid-flap-lag", "linear", 3.0)]
+    out, blade, _ = runs
+    a = curves_from_rows(outcome_rows(blade))[("rigid-flap-lag", "linear", 3.0)]
     b = curves_from_rows(_rows(out / "rotor" / "seed_figures.csv"))[("rigid-flap-lag", "linear", 3.0)]
     assert abs(a.damping - b.damping).max() < 1e-12
 
