@@ -31,6 +31,7 @@ from casrotor.periodic.cache import SOLVERS
 from casrotor.periodic.collocation import Collocation
 from casrotor.periodic.ipopt import equation_solver
 from casrotor.periodic.orbit import PeriodicOrbit
+from casrotor.rotorsystem.block_factors import bordered_factors
 from casrotor.rotorsystem.multiblade import state_transformation
 from casrotor.rotorsystem.passage import permutation
 
@@ -108,8 +109,11 @@ class TwistedCollocation:
                              method=self, converged=ok, stats=stats | {"collocation_states": xc})
 
     def transition_factors(self, problem, orbit):
-        """(node times, multiblade-frame factors) over the passage (module docstring)."""
-        nodes, factors = self.base.transition_factors(problem, orbit)
+        """(node times, multiblade-frame factors) over the passage (module docstring); the
+        blade-coordinate factors by the bordered block solve (casrotor.rotorsystem.block_factors,
+        the layer's factors to round-off at a ninth of the dense solve's operations)."""
         m = self.model
+        nodes, _ = self.base.times(problem.period)
+        factors = bordered_factors(self.base, problem, orbit, m.n_blades, m.n_per_blade, m.n_inflow)
         B = [state_transformation(t, m.n_blades, m.n_per_blade, m.n_inflow) for t in nodes]
         return nodes, [B[k + 1][1] @ f @ B[k][0] for k, f in enumerate(factors)]
