@@ -14,7 +14,7 @@ import os
 import sys
 
 MODES = ("lag-1 regressing", "lag-1 collective", "lag-1 progressing")
-SKIP = ("not computed", "needs test data")
+SKIP = ("not computed", "needs test data", "mechanism, not checked")
 
 
 def _read(path):
