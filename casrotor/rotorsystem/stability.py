@@ -4,12 +4,14 @@ modes named in multiblade coordinates.
     res = rotor_stability_point(rotor, op, BladeSpec(), n_blades=3, inflow="dynamic")
     res.mode("lag-1 regressing").damping_per_s
 
-Routes (docs/theory/rotor_level.md): identical blades are analysed in the multiblade frame over
-one blade passage (two for even N), whose monodromy is that of the passage with the blade
-permutation (casrotor.rotorsystem.passage); dissimilar blades (``offsets``) over the full
-revolution in blade coordinates (``frame="blade"`` forces that route for identical blades too);
-``frame="twisted"``: one passage in blade coordinates with x(Delta) = P x(0)
-(casrotor.rotorsystem.twisted; odd N, dynamic inflow, collocation).
+Routes (docs/theory/rotor_level.md): identical blades over one blade passage, whose monodromy
+is that of the passage with the blade permutation (casrotor.rotorsystem.passage), either in
+blade coordinates with x(Delta) = P x(0) (``frame="twisted"``, casrotor.rotorsystem.twisted;
+odd N, dynamic inflow, collocation: the default there, its point blocks stay those of the
+blades) or in the multiblade frame (``"multiblade"``, one passage for odd N, two for even N;
+the default otherwise, dense (N n)^2 point blocks); dissimilar blades (``offsets``) over the
+full revolution in blade coordinates (``frame="blade"`` forces that route for identical blades
+too). ``default_route`` chooses.
 """
 
 from __future__ import annotations
@@ -37,7 +39,9 @@ from casrotor.rotorsystem.twisted import TwistedCollocation
 class RotorStabilityResult:
     """The rotor orbit, its Floquet result, the named modes, the rotor loads averaged over the
     period [C_T, C_c, C_s], the inflow states' orbit (dynamic inflow: times [rad] and states
-    (K, 3)), wall times [s] of the blade start and the rotor solve."""
+    (K, 3)), wall times [s] of the blade start and the rotor solve, and the ``route``:
+    "multiblade", "blade" (the model's frame) or "twisted" (one passage in blade coordinates,
+    whose model is the blade-frame one)."""
 
     model: object
     orbit: object
@@ -46,6 +50,7 @@ class RotorStabilityResult:
     mean_loads: np.ndarray
     inflow_orbit: dict
     wall_time_s: dict = field(default_factory=dict)
+    route: str = ""
 
     def mode(self, name: str):
         for m in self.modes:
@@ -54,7 +59,7 @@ class RotorStabilityResult:
         raise KeyError(f"no rotor mode {name!r}; modes: {[m.name for m in self.modes]}")
 
     def as_dict(self) -> dict:
-        return {"n_blades": self.model.n_blades, "inflow": self.model.inflow, "frame": self.model.frame,
+        return {"n_blades": self.model.n_blades, "inflow": self.model.inflow, "frame": self.route or self.model.frame,
                 "period_rad": self.orbit.period, "thrust_coefficient": float(self.mean_loads[0]),
                 "moment_coefficients": [float(self.mean_loads[1]), float(self.mean_loads[2])],
                 "periodicity_residual": self.orbit.periodicity_residual,
@@ -110,13 +115,23 @@ def _twisted_passage(rotor, spec, n_blades, inflow, op, method, blade_orbit):
     return model, orbit, floquet, replace(model, frame="multiblade")
 
 
+def default_route(n_blades: int, inflow: str, method, offsets=None) -> str:
+    """The route when none is given (module docstring): "blade" for dissimilar blades,
+    "twisted" for odd N with dynamic inflow and collocation, else "multiblade"."""
+    if offsets:
+        return "blade"
+    if inflow == "dynamic" and n_blades % 2 == 1 and isinstance(method, Collocation):
+        return "twisted"
+    return "multiblade"
+
+
 def rotor_stability_point(rotor, op, spec: BladeSpec = BladeSpec(), *, n_blades: int = 3, inflow: str = "dynamic",
                           frame: str | None = None, offsets=None, method=None, blade_orbit=None):
     """Solve the rotor's periodic orbit at ``op`` and its Floquet modes. ``method``: a periodic
     method of the blade's period (Collocation meshes are scaled to the rotor period);
     ``blade_orbit``: a solved single-blade orbit to start from (else solved here)."""
     method = default_collocation(spec.aero) if method is None else method
-    frame = frame or ("blade" if offsets else "multiblade")
+    frame = frame or default_route(n_blades, inflow, method, offsets)
     t0 = time.perf_counter()
     blade = blade_model(rotor, spec)
     if blade_orbit is None:
@@ -135,4 +150,4 @@ def rotor_stability_point(rotor, op, spec: BladeSpec = BladeSpec(), *, n_blades:
     t2 = time.perf_counter()
     loads = orbit_mean_loads(model, orbit)
     return RotorStabilityResult(model, orbit, floquet, modes, loads, inflow_orbit(model, orbit),
-                                {"blade_orbit": t1 - t0, "rotor": t2 - t1})
+                                {"blade_orbit": t1 - t0, "rotor": t2 - t1}, frame)
