@@ -36,12 +36,21 @@ def default_collocation(aero: str, **changes):
 # polynomial that 2 Gauss points integrate exactly, and 5 x 2 is 3.7e-4 off at mu = 0.3 (the
 # reverse-flow kink limits the order). Quasisteady stall has no aerodynamic states, so 5 x 3
 # (1.3e-4 at mu = 0.3) costs only integrand evaluations. The dynamic-stall theories add 4 or 7
-# states per station: 5 x 2 (10 stations) is 3e-5 off in hover and about 3e-3 at mu = 0.3
-# (stall boundaries inside the span make the integrand non-smooth), a tenth of the seed
-# scheme's error for twice the states; the certificate (--tol) measures the rest per point.
-DEFAULT_SPANWISE = {"linear": (5, 2), "quasisteady": (5, 3), "dynamic-stall": (5, 2),
-                    "beddoes-leishman": (5, 2)}
+# states per station, and 5 x 2 does not meet the default 1e-3 tolerance: rigid blade, ONERA,
+# mu = 0.3, theta0 = 3 deg, alpha_s = 16 deg, 5 x 2 / 5 x 3 / 5 x 4 / 10 x 2 give -0.38749 /
+# -0.39019 / -0.39071 / -0.39017 1/s (docs/validation.md, "Spanwise quadrature"): 5 x 2 is
+# 2.7e-3 off, 5 x 3 within 5.2e-4 of every finer mesh; Beddoes-Leishman at the same point:
+# 5 x 2 / 5 x 3 / 10 x 2 give -0.40884 / -0.41189 / -0.41153 1/s (3.0e-3 and 3.5e-4). So 5 x 3 (15 stations; the rigid blade
+# with ONERA has 109 states instead of 74), whose certificate refinement 5 x 4 stays within the
+# 20-station limit (casrotor.blade.certificate.spanwise_refinement).
+DEFAULT_SPANWISE = {"linear": (5, 2), "quasisteady": (5, 3), "dynamic-stall": (5, 3),
+                    "beddoes-leishman": (5, 3)}
 SEED_SPANWISE = SpanwiseMesh(elements=5, points=1)
+
+
+def describe_spanwise_defaults() -> str:
+    """DEFAULT_SPANWISE as help text: 'linear 5 x 2, quasisteady 5 x 3, ...' (elements x Gauss points)."""
+    return ", ".join(f"{aero} {e} x {g}" for aero, (e, g) in DEFAULT_SPANWISE.items())
 
 
 def default_spanwise(aero: str) -> SpanwiseMesh:

@@ -12,6 +12,7 @@ from __future__ import annotations
 import os
 
 from casrotor.aero.registry import AERO_THEORIES
+from casrotor.blade.defaults import describe_spanwise_defaults
 from casrotor.cli import argtypes as types
 from casrotor.errors import InputError
 from casrotor.rotor.params import HINGE_SEQUENCES
@@ -57,8 +58,8 @@ def add_point_options(sp, *, sweep: bool) -> None:
                     help="shooting segments (docs/method_study.md)")
     sp.add_argument("--max-iter", type=types.sized("max_iter"), default=200, help="IPOPT or Newton iteration limit")
     sp.add_argument("--spanwise", choices=("default", "seed"), default="default",
-                    help="spanwise quadrature: the theory's default (5 elements x 2 Gauss points; 5 x 3 for "
-                         "quasisteady) or the seed's 5 midpoint stations")
+                    help=f"spanwise quadrature: the theory's default (elements x Gauss points: "
+                         f"{describe_spanwise_defaults()}) or the seed's 5 midpoint stations")
     sp.add_argument("--elements", type=types.sized("elements"), default=None,
                     help="spanwise aerodynamic elements (default: from --spanwise)")
     sp.add_argument("--gauss-points", type=types.sized("gauss_points"), default=None,

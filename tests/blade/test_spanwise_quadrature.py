@@ -52,5 +52,6 @@ def test_default_quadrature_by_theory():
     # casrotor.blade.defaults.DEFAULT_SPANWISE (docs/validation.md, "Spanwise quadrature")
     assert BladeSpec().mesh == SpanwiseMesh(5, 2)
     assert BladeSpec(aero="quasisteady").mesh == SpanwiseMesh(5, 3)
-    assert BladeSpec(aero="dynamic-stall").mesh == SpanwiseMesh(5, 2)
+    assert BladeSpec(aero="dynamic-stall").mesh == SpanwiseMesh(5, 3)
+    assert BladeSpec(aero="beddoes-leishman").mesh == SpanwiseMesh(5, 3)
     assert SpanwiseMesh() == SpanwiseMesh(5, 1)          # the seed's scheme, by name SEED_SPANWISE
