@@ -106,8 +106,9 @@ def describe_discretisation(kind: str, method, blade) -> str:
 
 def certify_point(solve, method, blade, tol: float, guess=None, max_refinements: int = 6):
     """Solve and certify one point. ``solve(method, blade, guess)`` returns a StabilityResult;
-    it must ignore a ``guess`` whose state count differs from the blade's (a refined spanwise
-    mesh adds stall states, one more mode adds structural ones).
+    it must cope with a ``guess`` whose state count differs from the blade's: a refined spanwise
+    mesh adds stall states (casrotor.blade.stability carries the orbit over by interpolating them
+    along the span, casrotor.blade.span_remap), one more mode adds structural ones (a cold start).
 
     Returns the result at the final discretisation with ``accuracy`` extended by
     ``discretisations`` (one entry per kind: kind, used, refined_to, error_estimate_per_s),

@@ -9,12 +9,13 @@
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
 from casrotor.blade.defaults import default_collocation
 from casrotor.blade.point import blade_model, periodic_problem, solve_and_analyse
+from casrotor.blade.span_remap import STATE_NAMES_KEY, STATION_RADII_KEY, remap_orbit
 from casrotor.blade.spec import BladeSpec, NamedBlade
 from casrotor.floquet.analysis import FloquetResult
 from casrotor.periodic.orbit import PeriodicOrbit
@@ -94,6 +95,10 @@ def stability_point(rotor: Rotor, op: OperatingPoint, blade: BladeSpec = BladeSp
     model = blade_model(rotor, blade)
     problem = periodic_problem(model, op)
     if guess is not None and np.shape(guess.x_nodes)[1] != model.n_x:
-        guess = None   # an orbit of another state count (other mesh or modes) cannot start this one
+        # an orbit on other spanwise stations starts this one through its interpolated stall
+        # states (casrotor.blade.span_remap); one of other modes or structure cannot
+        guess = remap_orbit(guess, model.state_names, model.stations)
     orbit, floquet, accuracy = solve_and_analyse(model, problem, method, guess)
+    orbit = replace(orbit, stats=orbit.stats | {STATE_NAMES_KEY: model.state_names,
+                                                STATION_RADII_KEY: np.asarray(model.stations, float)})
     return StabilityResult(op, blade, orbit, floquet, time.perf_counter() - start, accuracy)
