@@ -1,12 +1,15 @@
-"""A solved blade orbit carried to another spanwise quadrature, as the start of a solve there.
+"""A solved blade orbit carried to another spanwise quadrature or more modes per motion, as the
+start of a solve there.
 
 The certificate (casrotor.blade.certificate) refines the spanwise mesh of a stall theory; the
 refined model has other stations, so other aerodynamic states (``name@j`` per station j,
 casrotor.blade.model), and the solved orbit could not start it: the refined solve started
 cold. Here the structural states (and the unknowns z, the inflow) are copied, and each stall
 state is interpolated linearly in the radius between the old stations (held constant outside
-them). The result is only a starting point: the solve on the new mesh converges to its own
-orbit whatever the start, so no number depends on this interpolation.
+them); with more modes per motion (the certificate's mode refinement) the added modal
+coordinates start at zero. The result is only a starting point for the solve on the new
+discretisation, which then meets its own equations to IPOPT's tolerance; that it lands on the
+same orbit as a cold start is checked (tests/blade/test_span_remap.py, slow case).
 """
 
 from __future__ import annotations
@@ -48,20 +51,26 @@ def interpolation_weights(radii, radius: float) -> np.ndarray:
 
 def station_map(old_names, old_radii, new_names, new_radii):
     """A function X_old (..., n_old) -> X_new (..., n_new), or None if the state sets differ
-    other than by station (other structure, theory or number of modes)."""
+    other than by station and by added modes (other structure or theory, fewer modes).
+    Structural states are copied by name, the modes the old model did not have start at zero,
+    stall states are interpolated in the radius."""
     old_radii, new_radii = np.asarray(old_radii, float), np.asarray(new_radii, float)
     where = {}
     for i, name in enumerate(old_names):
         base, j = _split(name)
         where.setdefault(base, {})[j] = i
+    structural_old = {n for n in old_names if _split(n)[1] is None}
+    if not structural_old <= set(new_names):
+        return None     # another structure, or fewer modes: nothing to carry over
     plan = []
     for name in new_names:
         base, j = _split(name)
+        if j is None and name not in structural_old:
+            plan.append(("zero", None))     # a mode the old model did not have starts at rest
+            continue
         if base not in where:
             return None
         if j is None:
-            if None not in where[base]:
-                return None
             plan.append(("copy", where[base][None]))
         else:
             columns = [where[base][k] for k in sorted(k for k in where[base] if k is not None)]
@@ -73,7 +82,9 @@ def station_map(old_names, old_radii, new_names, new_radii):
         x = np.asarray(x, float)
         out = np.empty(x.shape[:-1] + (len(plan),))
         for k, (kind, what) in enumerate(plan):
-            if kind == "copy":
+            if kind == "zero":
+                out[..., k] = 0.0
+            elif kind == "copy":
                 out[..., k] = x[..., what]
             else:
                 columns, weights = what

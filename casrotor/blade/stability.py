@@ -95,8 +95,9 @@ def stability_point(rotor: Rotor, op: OperatingPoint, blade: BladeSpec = BladeSp
     model = blade_model(rotor, blade)
     problem = periodic_problem(model, op)
     if guess is not None and np.shape(guess.x_nodes)[1] != model.n_x:
-        # an orbit on other spanwise stations starts this one through its interpolated stall
-        # states (casrotor.blade.span_remap); one of other modes or structure cannot
+        # an orbit on other spanwise stations or with fewer modes starts this one (stall states
+        # interpolated along the span, added modes at rest: casrotor.blade.span_remap); one of
+        # another structure cannot
         guess = remap_orbit(guess, model.state_names, model.stations)
     orbit, floquet, accuracy = solve_and_analyse(model, problem, method, guess)
     orbit = replace(orbit, stats=orbit.stats | {STATE_NAMES_KEY: model.state_names,

@@ -44,6 +44,14 @@ def test_states_that_differ_other_than_by_station_are_not_carried_over():
     assert station_map(old, OLD_RADII, _names(("beta", "zeta", "dbeta", "dzeta"), ("c",), 5), NEW_RADII) is None
 
 
+def test_added_modes_start_at_rest_and_fewer_modes_are_not_carried_over():
+    old = ("flap1", "lag1", "dflap1", "dlag1")
+    new = ("flap1", "flap2", "lag1", "lag2", "dflap1", "dflap2", "dlag1", "dlag2")
+    apply = station_map(old, np.array([]), new, np.array([]))
+    np.testing.assert_array_equal(apply(np.array([[1.0, 2.0, 3.0, 4.0]])), [[1.0, 0.0, 2.0, 0.0, 3.0, 0.0, 4.0, 0.0]])
+    assert station_map(new, np.array([]), old, np.array([])) is None
+
+
 @pytest.mark.slow
 def test_refined_stall_mesh_from_a_coarse_orbit_converges_to_the_same_damping_in_fewer_iterations():
     # measured (rigid, ONERA, mu 0.3): 7 IPOPT iterations cold, 2 warm, damping equal to 2e-13
