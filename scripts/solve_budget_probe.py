@@ -6,6 +6,7 @@ CPU budget (casrotor.periodic.ipopt.CPU_BUDGET_S), the per-theory iteration limi
     python scripts/solve_budget_probe.py rigid-flap-lag dynamic-stall 0.3,3,16 0.35,8,16
     python scripts/solve_budget_probe.py rigid-flap-lag dynamic-stall 0.3,3,16 --cpu-budget 20
     python scripts/solve_budget_probe.py flap-lag dynamic-stall 0:0.55:0.1x0,3,6 --max-iter 200
+    python scripts/solve_budget_probe.py rigid-flap-lag beddoes-leishman 0:0.55:0.05x3 --warm
 
 Each point is ``mu,theta0_deg,alpha_s_deg`` (alpha_s optional, default 16), or a grid
 ``MUS x THETAS`` with MUS a start:stop:step range or a comma list and THETAS a comma list
@@ -13,6 +14,12 @@ Each point is ``mu,theta0_deg,alpha_s_deg`` (alpha_s optional, default 16), or a
 command line's defaults) with ``--max-iter`` (default: the theory's,
 casrotor.blade.solve_budgets) and, with ``--tol``, the accuracy certificate (its refinement
 solves are listed too). CPU time is time.process_time of this process (one BLAS thread).
+
+``--warm``: the points of each (theta0, alpha_s) are solved in increasing mu as one
+continuation (casrotor.sweep.continuation.continuation, what ``casrotor sweep`` and the seed
+figures run): the first point's solve is a cold start, every later one a warm start from the
+previous orbits (secant predictor; a failed predicted start is listed with ``!`` and followed by
+the plain warm start). Each line says ``cold`` or ``warm``.
 """
 
 from __future__ import annotations
@@ -53,6 +60,7 @@ def main() -> None:
     p.add_argument("--cpu-budget", type=float, default=None, help="IPOPT max_cpu_time [s] (default: the library's)")
     p.add_argument("--max-iter", type=int, default=None, help="IPOPT iteration limit (default: the theory's)")
     p.add_argument("--tol", type=float, default=None, help="certificate tolerance [1/s] (default: none)")
+    p.add_argument("--warm", action="store_true", help="continuation in mu per (theta0, alpha_s) (module docstring)")
     args = p.parse_args()
 
     from casrotor.blade.defaults import default_collocation, default_spanwise
@@ -86,6 +94,32 @@ def main() -> None:
     method = default_collocation(args.aero, max_iter=max_iter, ipopt={"ipopt.max_cpu_time": budget})
     print(f"{args.structure}, {args.aero}, {method.describe()}, max_iter {max_iter}, IPOPT CPU budget "
           f"{budget:g} s, tol {args.tol}, load {os.getloadavg()[0]:.1f}", flush=True)
+    def line(mu, theta0, alpha_s, start, c, w, verdict):
+        each = " ".join(f"{it}{'' if ok == 'ok' else '!'}/{cpu:.1f}s" for it, cpu, ok in solves)
+        print(f"{start} mu {mu:g}, theta0 {theta0:g} deg, alpha_s {alpha_s:g} deg: solves [{each}], "
+              f"point CPU {time.process_time() - c:.1f} s, wall {time.perf_counter() - w:.1f} s, "
+              f"load {os.getloadavg()[0]:.1f}; {verdict}", flush=True)
+
+    if args.warm:
+        from casrotor.sweep.continuation import continuation
+        groups = {}
+        for mu, theta0, alpha_s in points(args.points):
+            groups.setdefault((theta0, alpha_s), []).append(mu)
+        for (theta0, alpha_s), mus in groups.items():
+            mus = sorted(set(mus))
+            base = OperatingPoint.from_degrees(mu=mus[0], theta0_deg=theta0, alpha_s_deg=alpha_s)
+            clock = {"c": time.process_time(), "w": time.perf_counter(), "n": 0}
+            solves.clear()
+
+            def on_point(pt, theta0=theta0, alpha_s=alpha_s):
+                verdict = (f"converged, lag {pt.result.lag_mode.damping_per_s:+.5f} 1/s" if pt.result is not None
+                           else f"FAILED: {pt.message}")
+                line(pt.value, theta0, alpha_s, "cold" if clock["n"] == 0 else "warm", clock["c"], clock["w"], verdict)
+                clock.update(c=time.process_time(), w=time.perf_counter(), n=clock["n"] + 1)
+                solves.clear()
+
+            continuation(rotor, base, "mu", mus, blade=blade, method=method, on_point=on_point)
+        return
     for mu, theta0, alpha_s in points(args.points):
         op = OperatingPoint.from_degrees(mu=mu, theta0_deg=theta0, alpha_s_deg=alpha_s)
         solves.clear()
@@ -95,11 +129,7 @@ def main() -> None:
             verdict = f"converged, lag {res.lag_mode.damping_per_s:+.5f} 1/s"
         except ConvergenceError as exc:
             verdict = f"FAILED: {exc}"
-        each = " ".join(f"{it}{'' if ok == 'ok' else '!'}/{cpu:.1f}s" for it, cpu, ok in solves)
-        print(f"mu {mu:g}, theta0 {theta0:g} deg, alpha_s {alpha_s:g} deg: solves [{each}], "
-              f"point CPU {time.process_time() - c:.1f} s, wall {time.perf_counter() - w:.1f} s, "
-              f"load {os.getloadavg()[0]:.1f}; {verdict}", flush=True)
-
+        line(mu, theta0, alpha_s, "cold", c, w, verdict)
 
 if __name__ == "__main__":
     main()
