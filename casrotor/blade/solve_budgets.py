@@ -3,25 +3,50 @@ for every command (stability, trim, sweep, sensitivity, boundary) and of the see
 the hint a failed solve prints.
 
 Why a limit per theory (issue 17, item 5: a failing dynamic-stall point must say so in under
-30 s at the default settings). A failing collocation solve runs to its iteration limit; with
-the dynamic-stall theories at the default mesh (N = 80, d = 4, 5 x 2 stations, about 0.5 s of
-an idle core per IPOPT iteration) the former limit of 200 took 94-118 s to say so. What good
-solves need, measured with ``scripts/solve_budget_probe.py`` (rigid-flap-lag and flap-lag,
-ONERA dynamic stall, cold starts from the zero state over the seed's grid, alpha_s = 16 deg;
-docs/notes/interrupts_and_outputs.md, "Time budgets", has the table):
+30 s at the default settings). A failing collocation solve runs to its iteration limit or to the
+IPOPT CPU budget (casrotor.periodic.ipopt.CPU_BUDGET_S, 120 s); with the dynamic-stall theories at
+the default mesh (N = 80, d = 4, 5 x 3 stations: 109 states with ONERA, 64 with
+Beddoes-Leishman) an ONERA iteration costs 1.5-3 s of CPU on this shared 2-core machine (load
+6-8), so the former limit of 200 never ended such a solve before the CPU budget did (and took
+94-118 s on an idle machine at the former 5 x 2 stations, the issue's figure).
 
-- cold solves at mu 0..0.55, theta0 0..6 deg: MEASURED_COLD_MAX iterations at most;
-- warm steps of a continuation (sweep, figures, the robust ladder's rungs): 3-4 iterations;
-- cold starts at deep stall, outside the seed's grid, 34 (mu 0.35, 8 deg) to 183 (mu 0.4,
-  10 deg) at N = 40 (docs/method_study.md): reached by continuation, not cold.
+What good solves need, measured with ``scripts/solve_budget_probe.py`` at the 5 x 3 default with
+``--max-iter 200`` (so that no good solve is cut), alpha_s = 16 deg, on 23 Dec 2026 at load 6-8
+(docs/validation.md, "Iteration limit of the dynamic-stall theories", has every command and the
+distribution):
 
-STALL_MAX_ITER = 40 is a margin of 40 / MEASURED_COLD_MAX over the worst good cold solve of the
-seed's grid (and 10 over a warm step); a deep-stall cold start beyond it is reported as not
-converged, with the hint below, in about a fifth of the former time. Linear and quasisteady
-aerodynamics keep 200: their cold solves converge in 4-8 iterations at the hardest points of
-the tests (docs/validation.md, "Reliability"), an iteration costs a tenth or less of a
-dynamic-stall one (no aerodynamic states), and no slow failure of theirs was reported that an
-iteration limit, rather than the CPU budget of casrotor.periodic.ipopt, would bound.
+- cold starts from the zero state, mu 0 / 0.2 / 0.4 / 0.55 at theta0 0 and 3 deg (the seed's
+  collectives), rigid blade ONERA and Beddoes-Leishman, elastic flap-lag ONERA at mu 0 and 0.4:
+  4 to MEASURED_COLD_MAX = 9 iterations;
+- warm steps of a continuation in mu (what sweep and the seed figures run, step 0.05 and 0.1):
+  3-4 iterations;
+- cold starts at theta0 = 6 deg and mu 0.4 / 0.55 (ONERA, rigid) did not converge at all: 75 and
+  92 iterations when the CPU budget ended them, residual still 0.57 / 0.27; so did the elastic
+  flap-lag blade with ONERA at mu 0.55, theta0 3 deg (23 iterations of 5.7 s CPU, residual
+  growing to 16.8: such a point takes about 95 s to fail at 15 iterations). They, and deep stall
+  (183 iterations cold at mu 0.4, theta0 10 deg, N = 40, docs/method_study.md), are reached by
+  continuation, not cold.
+
+STALL_MAX_ITER = 15 is a margin of 1.67 over the worst good cold solve (9) and about 4 over a
+warm step; the slow test tests/cli/test_stall_limit_measured.py fails if the hardest point needs
+more than 15 / STALL_MARGIN = 10. It is set no higher because of the time target: the failing
+point ``casrotor stability --aero dynamic-stall --mu 0.4 --theta0 10`` (deep stall, cold) ended
+in exit 3 with this module's hint after 38.0 s of CPU (115 s wall) at 15 iterations and 85 s of
+CPU (270 s wall) at the provisional 40, both at load 7.5-8: about 10 s of start (interpreter,
+model and solver build) plus 1.9 s per iteration. So the 30 s target is NOT shown on this loaded
+machine; load inflates CPU seconds too (the benchmark of docs/performance.md has the rigid
+ONERA cold solve at 2.44 s of CPU on a quiet machine and 4.89 s at load 23-24), so it may hold
+on an idle core, which was not available to measure. A lower limit would cut into the margin
+and still not show it here (12: about 32 s). A good point that needs more than 15 is reported
+as not converged with the hint below (continuation, the robust ladder, or --max-iter); nothing
+wrong is returned. Beddoes-Leishman is taken with ONERA: its cold solves need as many
+iterations (4-9 measured) at a quarter to a third of the cost per iteration, so it fails sooner.
+
+Linear and quasisteady aerodynamics keep 200: their cold solves converge in 4-8 iterations at
+the hardest points of the tests (docs/validation.md, "Reliability"), an iteration costs a tenth
+or less of a dynamic-stall one (no aerodynamic states), and no slow failure of theirs was
+reported that an iteration limit, rather than the CPU budget of casrotor.periodic.ipopt, would
+bound.
 
 Shooting keeps its own default (casrotor.periodic.shooting.Shooting.max_iter, 40 Newton steps;
 6-18 are needed at the points of docs/method_study.md).
@@ -29,12 +54,16 @@ Shooting keeps its own default (casrotor.periodic.shooting.Shooting.max_iter, 40
 
 from __future__ import annotations
 
-# The worst good cold solve measured over the seed's grid (see the module docstring).
-MEASURED_COLD_MAX = 8
+# The worst good cold solve measured (module docstring) and where it was: (structure, theory,
+# mu, theta0 [deg], alpha_s [deg], iterations); tests/cli/test_stall_limit_measured.py (slow)
+# re-solves it and checks the margin still holds.
+MEASURED_COLD_MAX = 9
+HARDEST_COLD = ("rigid-flap-lag", "dynamic-stall", 0.55, 3.0, 16.0, MEASURED_COLD_MAX)
+# The least margin of the limit over the hardest point that the slow test accepts.
+STALL_MARGIN = 1.5
 # IPOPT iteration limit of the dynamic-stall theories (ONERA and Beddoes-Leishman, the theories
-# with aerodynamic states); Beddoes-Leishman is taken with ONERA: the same splines, the same
-# mesh and fewer states per station (4 against 7), not measured separately.
-STALL_MAX_ITER = 40
+# with aerodynamic states): 15 / MEASURED_COLD_MAX = 1.67 (module docstring).
+STALL_MAX_ITER = 15
 # The former limit of every theory, kept where no failure is slow (module docstring).
 DEFAULT_MAX_ITER = {"linear": 200, "quasisteady": 200,
                     "dynamic-stall": STALL_MAX_ITER, "beddoes-leishman": STALL_MAX_ITER}
