@@ -18,8 +18,11 @@ distribution):
 - cold starts from the zero state, mu 0 / 0.2 / 0.4 / 0.55 at theta0 0 and 3 deg (the seed's
   collectives), rigid blade ONERA and Beddoes-Leishman, elastic flap-lag ONERA at mu 0 and 0.4:
   4 to MEASURED_COLD_MAX = 9 iterations;
-- warm steps of a continuation in mu (what sweep and the seed figures run, step 0.05 and 0.1):
-  3-4 iterations;
+- warm steps of a continuation in mu (what sweep and the seed figures run; ONERA step 0.05,
+  Beddoes-Leishman step 0.1): 3-5 iterations;
+- the accuracy certificate's refinements (stability's default --tol 1e-3; rigid ONERA at mu
+  0.55, theta0 3 deg): time mesh N = 160 from the base orbit 2, spanwise 5 x 4 (another state
+  count: a cold start) 9;
 - cold starts at theta0 = 6 deg and mu 0.4 / 0.55 (ONERA, rigid) did not converge at all: 75 and
   92 iterations when the CPU budget ended them, residual still 0.57 / 0.27; so did the elastic
   flap-lag blade with ONERA at mu 0.55, theta0 3 deg (23 iterations of 5.7 s CPU, residual
@@ -27,8 +30,8 @@ distribution):
   (183 iterations cold at mu 0.4, theta0 10 deg, N = 40, docs/method_study.md), are reached by
   continuation, not cold.
 
-STALL_MAX_ITER = 15 is a margin of 1.67 over the worst good cold solve (9) and about 4 over a
-warm step; the slow test tests/cli/test_stall_limit_measured.py fails if the hardest point needs
+STALL_MAX_ITER = 15 is a margin of 1.67 over the worst good cold solve (9) and 3 over a warm
+step; the slow test tests/cli/test_stall_limit_measured.py fails if the hardest point needs
 more than 15 / STALL_MARGIN = 10. It is set no higher because of the time target: the failing
 point ``casrotor stability --aero dynamic-stall --mu 0.4 --theta0 10`` (deep stall, cold) ended
 in exit 3 with this module's hint after 38.0 s of CPU (115 s wall) at 15 iterations and 85 s of
