@@ -15,9 +15,9 @@ import casadi as ca
 # (docs/notes/interrupts_and_outputs.md, "Time budgets"): the cold rigid dynamic-stall solve
 # at mu = 0.3, theta0 = 3 deg, alpha_s = 16 deg converges in 7 iterations, and its first 5
 # alone took 23 s of CPU there (the contention inflates CPU time several-fold): a 20 s budget
-# cut it. 120 s leaves a margin of about 4 over that solve. It does NOT bring a failing
-# dynamic-stall point under 30 s on an idle machine (200 iterations of ~0.5 s end first); an
-# iteration limit for the stall theories would (see the notes). Cold starts at deep stall that
+# cut it. 120 s leaves a margin of about 4 over that solve. It does not bring a failing
+# dynamic-stall point near 30 s; the stall theories' iteration limit of 15 does what can be done
+# there (casrotor.blade.solve_budgets, measured). Cold starts at deep stall that
 # need 100+ iterations (183 at mu = 0.4, theta0 = 10 deg, docs/method_study.md) can exceed it
 # under load; continuation (sweep, casrotor.sweep.robust) converges them in a few iterations
 # per step. Override per method: Collocation(ipopt={"ipopt.max_cpu_time": seconds}).
