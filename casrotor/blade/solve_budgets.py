@@ -21,8 +21,10 @@ distribution):
 - warm steps of a continuation in mu (what sweep and the seed figures run; ONERA step 0.05,
   Beddoes-Leishman step 0.1): 3-5 iterations;
 - the accuracy certificate's refinements (stability's default --tol 1e-3; rigid ONERA at mu
-  0.55, theta0 3 deg): time mesh N = 160 from the base orbit 2, spanwise 5 x 4 (another state
-  count: a cold start) 9;
+  0.55, theta0 3 deg): time mesh N = 160 from the base orbit 2, spanwise 5 x 4 9 when it
+  started cold (another state count); it now starts from the base orbit with the stall states
+  interpolated along the span (casrotor.blade.span_remap: 5 x 3 from 5 x 2 at mu 0.3 in 2
+  iterations instead of 7);
 - cold starts at theta0 = 6 deg and mu 0.4 / 0.55 (ONERA, rigid) did not converge at all: 75 and
   92 iterations when the CPU budget ended them, residual still 0.57 / 0.27; so did the elastic
   flap-lag blade with ONERA at mu 0.55, theta0 3 deg (23 iterations of 5.7 s CPU, residual
