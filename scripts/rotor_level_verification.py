@@ -2,7 +2,10 @@
 flap-lag blade with linear aerodynamics (the tests in tests/rotorsystem assert bounds; this
 prints the measured values for the record).
 
-    .venv/bin/python scripts/rotor_level_verification.py [--shooting]
+    .venv/bin/python scripts/rotor_level_verification.py [--shooting] [--frozen-only --structure S]
+
+``--structure S --frozen-only``: only the frozen-inflow check (hover and mu = 0.3) of another
+blade structure (e.g. flap-lag-torsion, the elastic case of the slow test).
 """
 
 from __future__ import annotations
@@ -36,15 +39,23 @@ def nearest(a, b):
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--shooting", action="store_true", help="also collocation against shooting (slow)")
+    ap.add_argument("--structure", default="rigid-flap-lag", help="blade structure of the frozen-inflow check")
+    ap.add_argument("--frozen-only", action="store_true", help="only the frozen-inflow check")
     args = ap.parse_args(argv)
-    model = blade_model(ROTOR, SPEC)
+    spec = BladeSpec(structure=args.structure)
+    model = blade_model(ROTOR, spec)
     for name, op in (("hover", HOVER), ("mu 0.3", FORWARD)):
         problem = periodic_problem(model, op)
         orbit = METHOD.solve(problem)
         blade_mult = np.linalg.eigvals(product(METHOD.transition_factors(problem, orbit)[1]))
-        res = rotor_stability_point(ROTOR, op, SPEC, inflow="uniform", frame="blade", method=METHOD, blade_orbit=orbit)
+        res = rotor_stability_point(ROTOR, op, spec, inflow="uniform", frame="blade", method=METHOD, blade_orbit=orbit)
         rm = np.linalg.eigvals(res.floquet.monodromy)
-        print(f"frozen inflow, {name}: max |rotor - blade multiplier| = {nearest(blade_mult, rm):.2e}")
+        # each blade multiplier once per blade: the third nearest rotor multiplier
+        third = max(np.sort(np.abs(rm - b))[2] / max(1.0, abs(b)) for b in blade_mult)
+        print(f"frozen inflow, {spec.structure}, {name}: max |rotor - blade multiplier| = "
+              f"{nearest(blade_mult, rm):.2e}; third-nearest (relative to max(1, |mu|)) {third:.2e}")
+    if args.frozen_only:
+        return
     res = rotor_stability_point(ROTOR, HOVER, SPEC, inflow="dynamic", frame="multiblade", method=METHOD)
     m, o = res.model, res.orbit
     X = ca.SX.sym("X", m.n_x)
@@ -60,6 +71,10 @@ def main(argv=None):
     mg = np.exp(passage_exponents(full.model, times, factors) * 2 * np.pi)
     print(f"mu 0.3, dynamic inflow: max |passage^3 - revolution multiplier| = {nearest(mf, mp):.2e}; "
           f"permutation operator of the revolution's factors: {nearest(mf, mg):.2e}")
+    tw = rotor_stability_point(ROTOR, FORWARD, SPEC, inflow="dynamic", frame="twisted", method=METHOD)
+    mt = np.linalg.eigvals(tw.floquet.monodromy)
+    print(f"mu 0.3, dynamic inflow: max |twisted - multiblade passage multiplier| = "
+          f"{nearest(np.linalg.eigvals(passage.floquet.monodromy), mt):.2e}")
     for md in passage.modes:
         print(f"  {md.name:22s} {md.damping_per_s:11.6f} 1/s  fixed {md.fixed_frequency_per_rev:.4f}  "
               f"rotating {md.rotating_frequency_per_rev:.4f} /rev")
