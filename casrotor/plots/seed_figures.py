@@ -98,6 +98,9 @@ def _panel(ax, lines, title, measured, theta0, settings, rpm):
     if not drawn:
         ax.text(0.5, 0.5, "not computed in this run", ha="center", va="center",
                 transform=ax.transAxes, color="0.5", fontsize=9)
+    elif drawn > 8:  # with the rotor's lag modes (up to four curves per branch): two columns,
+        # small type and a translucent frame, so the legend does not hide the curves it names
+        ax.legend(fontsize=5.5, loc="best", ncol=2, framealpha=0.5)
     else:
         ax.legend(fontsize=7, loc="best")
 
