@@ -46,15 +46,30 @@ def _collocation_blocks(C, h, A, rows, cols):
 
 def bordered_factors(method, problem, orbit, n_blades: int, n_per_blade: int, n_inflow: int) -> list:
     """[Phi_k] of ``orbit`` on collocation ``method``'s mesh (module docstring), in the rotor's
-    own (state-major) layout; the same matrices as method.transition_factors to round-off."""
+    own (state-major) layout; the same matrices as method.transition_factors to round-off.
+
+    One interval at a time: the point Jacobians of the whole passage are formed once (K d n_x^2
+    numbers, 108 MB for the 354-state rotor), but the permuted copies, the blocks and the
+    solution Y of each interval only for that interval (4 MB each there, instead of 3-4 copies
+    of the whole passage's, which raised the largest rotor point's peak memory by 310 MB)."""
     nx, K, d = problem.n_x, method.intervals, method.degree
     _, C, D, _ = collocation_coefficients(d, method.scheme)
     h = problem.period / K
     A = method.point_jacobians(problem, orbit.stats["collocation_states"], orbit.z, orbit.p)[:, :nx, :nx]
     A = A.reshape(K, d, nx, nx)
     perm = blade_major(n_blades, n_per_blade, n_inflow)
-    A = A[:, :, perm][:, :, :, perm]
-    n = n_per_blade
+    inv = np.argsort(perm)
+    out = []
+    for k in range(K):
+        Ak = A[k:k + 1][:, :, perm][:, :, :, perm]
+        out.append(_interval_factor(C, D, h, Ak, n_blades, n_per_blade, nx)[inv][:, inv])
+    return out
+
+
+def _interval_factor(C, D, h, A, n_blades, n, nx):
+    """Phi of one interval from its point Jacobians ``A`` (1, d, nx, nx) in blade-major order
+    (module docstring: blades eliminated first, then the inflow's Schur complement)."""
+    K, d = A.shape[0], A.shape[1]
     blades = [np.arange(m * n, (m + 1) * n) for m in range(n_blades)]
     inflow = np.arange(n_blades * n, nx)
     G = _collocation_blocks(C, h, A, inflow, inflow)
@@ -78,7 +93,5 @@ def bordered_factors(method, problem, orbit, n_blades: int, n_per_blade: int, n_
         Ym = -BE @ Y_i
         Ym[:, :, cols] += BR
         Y[:, :, cols, :] = Ym.reshape(K, d, n, nx)
-    # Phi = D_0 I - sum_r D_{r+1} Y_r, then back to the state-major layout
-    Phi = D[0] * np.eye(nx)[None] - np.einsum("r,krab->kab", D[1:], Y)
-    inv = np.argsort(perm)
-    return [P[inv][:, inv] for P in Phi]
+    # Phi = D_0 I - sum_r D_{r+1} Y_r (blade-major; the caller turns it back to state-major)
+    return D[0] * np.eye(nx) - np.einsum("r,rab->ab", D[1:], Y[0])
