@@ -8,6 +8,15 @@ exact-sensitivity predictions (casrotor.design.sensitivity) overlaid, and the fl
     python scripts/assumption_study.py --out assumption_study            # default: 19 rotors, 76 branches
     python scripts/assumption_study.py --out assumption_study --resume   # reuse finished branches
     python scripts/assumption_study.py --samples 4 --out /tmp/a --quick  # linear theory, 4 mu points
+    python scripts/assumption_study.py --elastic --out assumption_elastic --resume --workers 1
+    python scripts/assumption_study.py --elastic --out assumption_elastic --judge-only   # tables from what is on disk
+
+--elastic: the seed's five analyses (rigid, elastic flap-lag, flap-lag-torsion G = 0 and 1,
+modified) one unknown at a time at its range ends on the coarse grid mu = 0, 0.15, 0.3, 0.45,
+0.55, in the stages of ELASTIC_SCHEDULE (most informative first; --resume continues where a run
+stopped), with linear and quasisteady theory and the rigid blade with dynamic stall.
+--judge-only builds every table from the branches already on disk (unsolved ones are missing,
+so the statements that read them are "not computed" on that variant).
 
 Writes into --out: tasks/*.json (one per variant branch, for --resume), variants.csv (one row
 per variant: values, metrics, verdicts), robustness.csv and robustness.md, tornado.csv,
@@ -28,14 +37,68 @@ from multiprocessing import get_context
 import numpy as np
 
 from casrotor.design.assumptions import RIGID_STUDY, latin_hypercube, nominal_values, unknown
-from casrotor.design.verdict_robustness import (BRANCHES, RIGID_HALVES, SEED_MUS, bisect_flip, branch_rows,
-                                                damping_at, judge, robustness, stall_metrics)
+from casrotor.design.verdict_robustness import (BRANCHES, ELASTIC, RIGID, RIGID_HALVES, SEED_MUS, bisect_flip,
+                                                branch_rows, damping_at, judge, robustness, stall_metrics)
 from casrotor.io import write_csv
 
 TORNADO_MUS = (0.0, 0.25, 0.4, 0.55)
 # exact sensitivities available per theory (casrotor.design.rotor_parameters)
 EXACT = {"linear": ("lock_number", "cd0", "cl0", "cm0", "lag_damping_ratio"),
          "quasisteady": ("lock_number", "lag_damping_ratio")}
+
+# The elastic study (--elastic). Grid: coarse, so that the 8 elastic branches of one variant fit
+# in minutes; it keeps a point in every window the criteria read (mu <= 0.25: 0, 0.15; "mu >
+# 0.4": 0.45, 0.55; the stall region 0.3-0.45). Its verdicts are compared with the nominal
+# rotor's verdicts on the same grid, not with docs/correlation.md's 0.05 grid.
+ELASTIC_MUS = (0.0, 0.15, 0.3, 0.45, 0.55)
+# Collocation intervals (degree 4) per theory. Linear: 20, measured on flt-G1, theta0 = 0, the
+# grid above: 20 vs 40 intervals differ by at most 3.3e-5 1/s (at mu = 0.55), far below the
+# criteria's CLOSE = 0.03 1/s. Stall theories: 40, which casrotor.blade.defaults documents as
+# 1.7e-4 to 7.7e-4 1/s off the converged damping at stalled points (below 1e-3).
+ELASTIC_INTERVALS = {"linear": 20, "quasisteady": 40, "dynamic-stall": 40}
+ALL_ANALYSES = (RIGID,) + ELASTIC
+# Stages in the order they are solved: (theory, analyses, collectives, variants). A variant is
+# "nominal" or an unknown (both ends of its range). Linear theory first for the unknowns that
+# keep the elastic tables consistent (the Lock number scales every stiffness; C_m0 and the polar
+# radius of gyration reach the torsion equations; C_l0), then quasisteady stall for the nominal
+# rotor and the stall-angle shift (hypothesis 1 on the elastic analyses), then the rigid blade
+# with dynamic stall and the identified ONERA set, then the rest. The hinge offset, the lag
+# structural damping and the hinge sequence belong to the rigid blade only (the rigid study).
+ELASTIC_SCHEDULE = (
+    ("linear", ALL_ANALYSES, (0.0, 3.0), ("nominal", "lock_number", "cm0", "polar_gyration_per_chord", "cl0")),
+    ("dynamic-stall", (RIGID,), (0.0,), ("nominal", "onera_set")),
+    ("quasisteady", ALL_ANALYSES, (0.0, 3.0), ("nominal", "stall_angle_shift_deg")),
+    ("dynamic-stall", (RIGID,), (0.0,), ("stall_angle_shift_deg", "lock_number")),
+    ("linear", ALL_ANALYSES, (0.0, 3.0), ("cd0",)),
+    ("quasisteady", ALL_ANALYSES, (0.0, 3.0), ("lock_number", "cm0", "polar_gyration_per_chord", "cl0", "cd0")),
+    ("dynamic-stall", (RIGID,), (3.0,), ("nominal", "onera_set", "stall_angle_shift_deg", "lock_number")),
+)
+ELASTIC_UNKNOWNS = ("lock_number", "cd0", "stall_angle_shift_deg", "cl0", "cm0", "polar_gyration_per_chord",
+                    "onera_set")
+
+
+def _vid(name, end):
+    return f"oat_{name}={end:g}" if not isinstance(end, str) else f"oat_{name}={end}"
+
+
+def elastic_plan(rotor):
+    """(plan, tasks) of the elastic study: plan [(variant id, values, (unknown, value) or None)],
+    tasks in ELASTIC_SCHEDULE order (variant id, values, aero, theta0, mus, intervals, analysis)."""
+    nominal = nominal_values(rotor)
+    plan, seen, tasks = [], set(), []
+    for aero, analyses, collectives, names in ELASTIC_SCHEDULE:
+        for name in names:
+            variants = ([("nominal", {}, None)] if name == "nominal" else
+                        [(_vid(name, end), {name: end}, (name, end)) for end in unknown(name).ends
+                         if end != nominal[name]])
+            for vid, values, oat in variants:
+                if vid not in seen:
+                    seen.add(vid)
+                    plan.append((vid, values, oat))
+                for analysis in analyses:
+                    for th in collectives:
+                        tasks.append((vid, values, aero, th, ELASTIC_MUS, ELASTIC_INTERVALS[aero], analysis))
+    return plan, tasks
 
 
 def variant_plan(rotor, samples, seed):
@@ -56,36 +119,48 @@ def solve_task(task):
     """One variant branch (worker process): (variant id, rows, wall time [s])."""
     from casrotor.design.variants import make_variant
     from casrotor.rotor import load_rotor
-    vid, values, aero, th, mus, intervals = task
+    vid, values, aero, th, mus, intervals = task[:6]
+    analysis = task[6] if len(task) > 6 else RIGID
     t0 = time.perf_counter()
-    rows = branch_rows(make_variant(load_rotor(), values), aero, th, mus, intervals)
+    rows = branch_rows(make_variant(load_rotor(), values), aero, th, mus, intervals, analysis=analysis)
     return vid, rows, time.perf_counter() - t0
 
 
-def _task_file(out, vid, aero, th):
-    return os.path.join(out, "tasks", f"{vid}__{aero}__{th:g}.json".replace("/", "_"))
+def _task_file(out, vid, aero, th, analysis=RIGID):
+    mid = "" if analysis == RIGID else f"{analysis}__"
+    return os.path.join(out, "tasks", f"{vid}__{mid}{aero}__{th:g}.json".replace("/", "_"))
 
 
-def run_tasks(tasks, out, workers, resume, log):
-    """Solve every task not already in out/tasks (with --resume); {variant id: rows}."""
-    rows, todo = {}, []
+def _task_path(out, t):
+    return _task_file(out, t[0], t[2], t[3], t[6] if len(t) > 6 else RIGID)
+
+
+def run_tasks(tasks, out, workers, resume, log, judge_only=False):
+    """Solve every task not already in out/tasks (with --resume; with judge_only none, the
+    missing ones stay missing); ({variant id: rows}, {task file: wall time [s]})."""
+    rows, todo, walls = {}, [], {}
     for t in tasks:
-        path = _task_file(out, t[0], t[2], t[3])
-        if resume and os.path.isfile(path):
+        path = _task_path(out, t)
+        if (resume or judge_only) and os.path.isfile(path):
             with open(path) as f:
-                rows.setdefault(t[0], []).extend(json.load(f)["rows"])
-        else:
+                rec = json.load(f)
+            rows.setdefault(t[0], []).extend(rec["rows"])
+            walls[os.path.basename(path)] = rec["wall_time_s"]
+        elif not judge_only:
             todo.append(t)
-    log(f"{len(tasks) - len(todo)} branches reused, {len(todo)} to solve on {workers} worker(s)")
+    log(f"{len(walls)} branches reused, {len(todo)} to solve on {workers} worker(s), "
+        f"{len(tasks) - len(walls) - len(todo)} missing")
     done = 0
     with ProcessPoolExecutor(max_workers=workers, mp_context=get_context("spawn")) as pool:
         for t, (vid, r, wall) in zip(todo, pool.map(solve_task, todo)):
-            with open(_task_file(out, t[0], t[2], t[3]), "w") as f:
-                json.dump({"task": [t[0], t[1], t[2], t[3]], "rows": r, "wall_time_s": wall}, f)
+            path = _task_path(out, t)
+            with open(path, "w") as f:
+                json.dump({"task": [t[0], t[1], t[2], t[3]] + list(t[6:7]), "rows": r, "wall_time_s": wall}, f)
             rows.setdefault(vid, []).extend(r)
+            walls[os.path.basename(path)] = wall
             done += 1
-            log(f"  [{done}/{len(todo)}] {vid} {t[2]} theta0={t[3]:g}: {wall:.0f} s")
-    return rows
+            log(f"  [{done}/{len(todo)}] {vid} {t[6] if len(t) > 6 else RIGID} {t[2]} theta0={t[3]:g}: {wall:.0f} s")
+    return rows, walls
 
 
 def exact_tornado(rotor, aeros, intervals, log):
@@ -108,9 +183,10 @@ def exact_tornado(rotor, aeros, intervals, log):
     return out
 
 
-def tornado_rows(rows, plan, nominal_rows, exact, aeros, mus):
-    """Rows: unknown, end value, aero, theta0, mu, d sigma (direct) and the exact-sensitivity
-    prediction d sigma/dx (x_end - x_nominal) where available."""
+def tornado_rows(rows, plan, nominal_rows, exact, aeros, mus, analyses=(RIGID,)):
+    """Rows: unknown, end value, analysis, aero, theta0, mu, d sigma (direct) and the
+    exact-sensitivity prediction d sigma/dx (x_end - x_nominal) where available (rigid blade);
+    a branch not solved on the variant gives no row."""
     from casrotor.rotor import load_rotor
     nominal = nominal_values(load_rotor())
     out = []
@@ -118,34 +194,44 @@ def tornado_rows(rows, plan, nominal_rows, exact, aeros, mus):
         if oat is None:
             continue
         name, end = oat
-        for aero in aeros:
-            for th in (0.0, 3.0):
-                for mu in mus:
-                    s0 = damping_at(nominal_rows, aero, th, mu)
-                    s1 = damping_at(rows[vid], aero, th, mu)
-                    lin = math.nan
-                    g = exact.get((aero, th, mu), {})
-                    if name in g and not isinstance(end, str):
-                        lin = g[name] * (end - nominal[name])
-                    out.append({"unknown": name, "value": end, "aero": aero, "theta0_deg": th, "mu": mu,
-                                "d_damping_per_s": s1 - s0, "linear_prediction_per_s": lin})
+        for analysis in analyses:
+            for aero in aeros:
+                for th in (0.0, 3.0):
+                    for mu in mus:
+                        if not any(r["analysis"] == analysis and r["aero"] == aero and float(r["theta0_deg"]) == th
+                                   for r in rows.get(vid, [])):
+                            continue
+                        s0 = damping_at(nominal_rows, aero, th, mu, analysis)
+                        s1 = damping_at(rows[vid], aero, th, mu, analysis)
+                        lin = math.nan
+                        g = exact.get((aero, th, mu), {}) if analysis == RIGID else {}
+                        if name in g and not isinstance(end, str):
+                            lin = g[name] * (end - nominal[name])
+                        out.append({"unknown": name, "value": end, "analysis": analysis, "aero": aero,
+                                    "theta0_deg": th, "mu": mu, "d_damping_per_s": s1 - s0,
+                                    "linear_prediction_per_s": lin})
     return out
 
 
-def tornado_plot(trows, aero, path):
-    """One figure per theory: a panel per (theta0, mu), per unknown one bar per range end
-    (direct solves; first end blue, second orange), crosses at the exact-sensitivity
+def tornado_plot(trows, aero, path, analysis=RIGID, mus=TORNADO_MUS):
+    """One figure per analysis and theory: a panel per (theta0, mu), per unknown one bar per
+    range end (direct solves; first end blue, second orange), crosses at the exact-sensitivity
     predictions; unknowns in one order for the whole figure, largest swing first."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    mine = [r for r in trows if r["aero"] == aero]
+    mine = [r for r in trows if r["aero"] == aero and r.get("analysis", RIGID) == analysis]
+    if not mine:
+        return
+    ths = sorted({float(r["theta0_deg"]) for r in mine})
+    mus = [m for m in mus if any(abs(float(r["mu"]) - m) < 1e-9 for r in mine)]
     names = list(dict.fromkeys(r["unknown"] for r in mine))
     swing = {n: np.nanmax([abs(float(r["d_damping_per_s"])) for r in mine if r["unknown"] == n] + [0.0]) for n in names}
     order = sorted(names, key=lambda n: swing[n])
-    fig, axes = plt.subplots(2, len(TORNADO_MUS), figsize=(4 * len(TORNADO_MUS), 7), sharey=True)
-    for i, th in enumerate((0.0, 3.0)):
-        for j, mu in enumerate(TORNADO_MUS):
+    fig, axes = plt.subplots(len(ths), len(mus), figsize=(4 * len(mus), 3.5 * len(ths)), sharey=True,
+                             squeeze=False)
+    for i, th in enumerate(ths):
+        for j, mu in enumerate(mus):
             ax = axes[i, j]
             sel = [r for r in mine if float(r["theta0_deg"]) == th and abs(float(r["mu"]) - mu) < 1e-9]
             for k, n in enumerate(order):
@@ -161,7 +247,7 @@ def tornado_plot(trows, aero, path):
             ax.axvline(0.0, color="k", lw=0.5)
             ax.set_title(f"theta0 = {th:g} deg, mu = {mu:g}", fontsize=9)
             ax.set_xlabel("change of lag damping [1/s]", fontsize=8)
-    fig.suptitle(f"rigid flap-lag, {aero}: lag damping change from nominal at the range ends (blue: first non-nominal end, "
+    fig.suptitle(f"{analysis}, {aero}: lag damping change from nominal at the range ends (blue: first non-nominal end, "
                  f"orange: second; x: exact sensitivity times the step)", fontsize=10)
     fig.tight_layout()
     fig.savefig(path, dpi=110)
@@ -172,13 +258,18 @@ def replot(out, figures_dir):
     """Redraw tornado_<theory>.png from out/tornado.csv (no solving)."""
     from casrotor.io import read_csv
     trows = read_csv(os.path.join(out, "tornado.csv"))
-    for aero in sorted({r["aero"] for r in trows}):
+    for analysis, aero in sorted({(r.get("analysis", RIGID), r["aero"]) for r in trows}):
         for d in filter(None, (out, figures_dir)):
-            tornado_plot(trows, aero, os.path.join(d, f"tornado_{aero}.png"))
+            tornado_plot(trows, aero, os.path.join(d, tornado_name(analysis, aero)), analysis,
+                         sorted({float(r["mu"]) for r in trows}))
+
+
+def tornado_name(analysis, aero):
+    return f"tornado_{aero}.png" if analysis == RIGID else f"tornado_{analysis}_{aero}.png"
 
 
 def statement_branches(nominal_rows):
-    """{statement id: {(aero, theta0)}} of the rigid curves each criterion reads."""
+    """{statement id: {(analysis, aero, theta0)}} of the curves each criterion reads."""
     from casrotor.seed.curves import curves_from_rows
     from casrotor.seed.statements import SEED_STATEMENTS
     from casrotor.seed.statements.query import CurveQuery
@@ -191,7 +282,7 @@ def statement_branches(nominal_rows):
             check(q)
         except Exception:  # noqa: BLE001 - only the curves it touched matter here
             pass
-        out[sid] = {(c.aero, float(c.theta0_deg)) for c in q.used}
+        out[sid] = {(c.analysis, c.aero, float(c.theta0_deg)) for c in q.used}
     return out
 
 
@@ -204,7 +295,9 @@ def flip_task(task):
 
     def evaluate(x):
         variant = make_variant(rotor, {name: x})
-        rows = [r for aero, th in branches for r in branch_rows(variant, aero, th, mus, intervals)]
+        rows = [r for analysis, aero, th in branches
+                for r in branch_rows(variant, aero, th, mus, intervals[aero] if isinstance(intervals, dict) else intervals,
+                                     analysis=analysis)]
         v = judge(rows)[sid][0]
         seen.append((x, v))
         return v
@@ -228,14 +321,20 @@ def parse_args(argv):
     ap.add_argument("--figures-dir", default=None, help="also write tornado_*.png here (e.g. docs/figures)")
     ap.add_argument("--resume", action="store_true")
     ap.add_argument("--replot", action="store_true", help="only redraw the tornado plots from --out/tornado.csv")
+    ap.add_argument("--elastic", action="store_true",
+                    help="the five analyses one unknown at a time (ELASTIC_SCHEDULE, coarse mu grid)")
+    ap.add_argument("--judge-only", action="store_true",
+                    help="solve nothing: judge the branches already in --out/tasks")
     return ap.parse_args(argv)
 
 
-def write_variants(out, plan, rows, verdicts, rotor):
+def write_variants(out, plan, rows, verdicts, rotor, names=RIGID_STUDY, analyses=(RIGID,)):
     vrows = []
     for vid, values, _ in plan:
         full = dict(nominal_values(rotor)) | values
-        rec = {"variant": vid} | {n: full[n] for n in RIGID_STUDY} | stall_metrics(rows[vid])
+        rec = {"variant": vid} | {n: full[n] for n in names}
+        for analysis in analyses:
+            rec |= stall_metrics(rows.get(vid, []), analysis)
         rec |= {f"s{sid}": v for sid, (v, _e) in verdicts[vid].items()}
         vrows.append(rec)
     write_csv(os.path.join(out, "variants.csv"), vrows, list(vrows[0]))
@@ -248,7 +347,8 @@ def bisect_flips(args, rob, verdicts, rows, rotor, mus, log):
     nominal = nominal_values(rotor)
     flips = [(sid, u, val, verdicts["nominal"][sid][0]) for sid, r in rob.items() for u, val, _ in r["flips"]
              if not unknown(u).discrete][: args.max_flips]
-    ftasks = [(sid, u, nominal[u], val, vn, sorted(used[sid]), mus, args.intervals, args.bisect_steps)
+    intervals = ELASTIC_INTERVALS if args.elastic else args.intervals
+    ftasks = [(sid, u, nominal[u], val, vn, sorted(used[sid]), mus, intervals, args.bisect_steps)
               for sid, u, val, vn in flips]
     frows = []
     if ftasks:
@@ -260,6 +360,17 @@ def bisect_flips(args, rob, verdicts, rows, rotor, mus, log):
                               "evaluations": "; ".join(f"{x:.6g}:{v}" for x, v in seen)})
     write_csv(os.path.join(args.out, "flips.csv"), frows,
               list(frows[0]) if frows else ["statement", "unknown", "nominal_side", "flipped_side"])
+
+
+def wall_table(walls):
+    """{"<analysis> <theory> theta0=<th>": {n, mean, min, max} [s]} from {task file: wall time}."""
+    groups = {}
+    for name, wall in walls.items():
+        parts = name[:-5].split("__")[1:]  # [analysis,] aero, theta0
+        key = " ".join(([RIGID] if len(parts) == 2 else []) + parts[:-1]) + f" theta0={parts[-1]}"
+        groups.setdefault(key, []).append(float(wall))
+    return {k: {"n": len(v), "mean": float(np.mean(v)), "min": float(np.min(v)), "max": float(np.max(v))}
+            for k, v in sorted(groups.items())}
 
 
 def write_robustness(out, rob, verdicts):
@@ -285,24 +396,36 @@ def main(argv=None):
     aeros = sorted({a for a, _ in branches})
     plan = variant_plan(rotor, args.samples, args.seed)
     tasks = [(vid, values, aero, th, mus, args.intervals) for vid, values, _ in plan for aero, th in branches]
-    rows = run_tasks(tasks, args.out, args.workers, args.resume, log)
+    analyses, names, missing = (RIGID,), RIGID_STUDY, "not computed on the rigid blade"
+    tmus = [m for m in TORNADO_MUS if m in mus]
+    if args.elastic:
+        plan, tasks = elastic_plan(rotor)
+        mus, aeros = ELASTIC_MUS, sorted({t[2] for t in tasks})
+        analyses, names, missing = ALL_ANALYSES, ELASTIC_UNKNOWNS, "not computed in this study"
+        tmus = [m for m in ELASTIC_MUS if m != 0.15]  # nearest to 0, 0.25, 0.4, 0.55
+    rows, walls = run_tasks(tasks, args.out, args.workers, args.resume, log, args.judge_only)
     t_branches = time.perf_counter() - t_start
+    plan = [p for p in plan if p[0] in rows]  # --judge-only: variants with at least one branch
     verdicts = {vid: judge(rows[vid]) for vid, _, _ in plan}
     oat = {vid: o for vid, _, o in plan if o is not None}
-    rob = robustness(verdicts, oat, verdicts["nominal"])
+    rob = robustness(verdicts, oat, verdicts["nominal"], missing)
     wanted = [a for a in aeros if a in args.exact_theories.split(",")]
-    exact = {} if args.no_sensitivities else exact_tornado(rotor, wanted, args.intervals, log)
-    trows = tornado_rows(rows, plan, rows["nominal"], exact, aeros, [m for m in TORNADO_MUS if m in mus])
+    exact = {} if args.no_sensitivities or args.elastic else exact_tornado(rotor, wanted, args.intervals, log)
+    trows = tornado_rows(rows, plan, rows["nominal"], exact, aeros, tmus, analyses)
     write_csv(os.path.join(args.out, "tornado.csv"), trows, list(trows[0]) if trows else ["unknown"])
-    for aero in aeros:
-        for d in filter(None, (args.out, args.figures_dir)):
-            tornado_plot(trows, aero, os.path.join(d, f"tornado_{aero}.png"))
-    write_variants(args.out, plan, rows, verdicts, rotor)
+    for analysis in analyses:
+        for aero in aeros:
+            for d in filter(None, (args.out, args.figures_dir)):
+                tornado_plot(trows, aero, os.path.join(d, tornado_name(analysis, aero)), analysis, tmus)
+    write_variants(args.out, plan, rows, verdicts, rotor, names, analyses if args.elastic else (RIGID,))
     write_robustness(args.out, rob, verdicts)
-    bisect_flips(args, rob, verdicts, rows, rotor, mus, log)
-    summary = {"variants": len(plan), "branches": len(tasks), "branch_wall_s": t_branches,
-               "total_wall_s": time.perf_counter() - t_start, "samples": args.samples, "seed": args.seed,
-               "intervals": args.intervals, "quick": args.quick, "workers": args.workers}
+    if not args.judge_only:
+        bisect_flips(args, rob, verdicts, rows, rotor, mus, log)
+    summary = {"variants": len(plan), "branches": len(tasks), "branches_on_disk": len(walls),
+               "branch_wall_s": t_branches, "total_wall_s": time.perf_counter() - t_start,
+               "samples": args.samples, "seed": args.seed, "intervals": ELASTIC_INTERVALS if args.elastic else args.intervals,
+               "quick": args.quick, "elastic": args.elastic, "workers": args.workers,
+               "branch_wall_time_s": wall_table(walls)}
     with open(os.path.join(args.out, "summary.json"), "w") as f:
         json.dump(summary, f, indent=1)
     log(f"done: {summary}")

@@ -183,6 +183,9 @@ class Variant:
     deformation: TableDeformation
     onera_set: str | None
     values: tuple  # ((name, value), ...) as asked
+    # worst relative change of the elastic models' Table 1 frequencies caused by a moved polar
+    # radius of gyration (casrotor.design.flexure_variants.with_polar_gyration); 0 otherwise
+    frequency_change: float = 0.0
 
     def blade(self, structure: str, aero: str, **kw) -> VariantBlade:
         return VariantBlade(structure, aero, deformation=self.deformation, onera_set=self.onera_set, **kw)
@@ -190,12 +193,19 @@ class Variant:
 
 def make_variant(rotor, values: dict) -> Variant:
     """The nominal ``rotor`` with the unknowns ``values`` ({name: value}, names from
-    RIGID_STUDY or onera_set; missing ones stay nominal) and its springs re-identified."""
+    RIGID_STUDY, onera_set or polar_gyration_per_chord; missing ones stay nominal) and its
+    springs re-identified.
+
+    polar_gyration_per_chord k_m sets the elastic models' I_p = m (k_m c)^2 with GJ, K_phi and
+    the flexure GJ scaled with it (casrotor.design.flexure_variants.with_polar_gyration, which
+    keeps the torsion frequencies of the spring model; the remaining change of the Table 1
+    frequencies is Variant.frequency_change); it needs the elastic tables, so it cannot be
+    combined with a moved hinge offset."""
     nominal = nominal_values(rotor)
     v = dict(nominal)
     for name, value in values.items():
         u = unknown(name)
-        if name not in RIGID_STUDY + ("onera_set",) and value != nominal[name]:
+        if name not in RIGID_STUDY + ("onera_set", "polar_gyration_per_chord") and value != nominal[name]:
             raise InputError(f"{name}: moving it needs the elastic re-identification (not supported here)")
         v[name] = value if u.discrete else float(value)
     e = v["hinge_offset"]
@@ -212,7 +222,14 @@ def make_variant(rotor, values: dict) -> Variant:
     deformation = TableDeformation(v["stall_angle_shift_deg"], v["cd0"] - nominal["cd0"],
                                    v["cl0"] - nominal["cl0"], v["cm0"] - nominal["cm0"])
     onera = None if v["onera_set"] == nominal["onera_set"] else v["onera_set"]
-    return Variant(new, deformation, onera, tuple(sorted((k, values[k]) for k in values)))
+    change = 0.0
+    if v["polar_gyration_per_chord"] != nominal["polar_gyration_per_chord"]:
+        if not keep_elastic:
+            raise InputError("polar_gyration_per_chord needs the elastic tables, which a moved hinge offset drops")
+        from casrotor.design.flexure_variants import with_polar_gyration
+        new, change = with_polar_gyration(new, v["polar_gyration_per_chord"])
+        new = replace(new, name=f"{rotor.name}~variant")
+    return Variant(new, deformation, onera, tuple(sorted((k, values[k]) for k in values)), change)
 
 
 def rigid_frequencies(rotor) -> tuple:

@@ -1,16 +1,16 @@
-"""The seed statements re-judged on variant rotors (issue 15): the rigid-blade branches of one
-variant (casrotor.design.variants) solved as continuations in mu, judged with the project's own
+"""The seed statements re-judged on variant rotors (issue 15): the branches of one variant
+(casrotor.design.variants) solved as continuations in mu, judged with the project's own
 criteria (casrotor.seed.statements), and the verdicts of many variants reduced to a robustness
 verdict per statement ("agrees for all sampled rotors", "differs for all", "depends on X").
 
-Only the rigid flap-lag blade with refined linear and quasisteady stall theory is solved here
-(the elastic analyses and dynamic stall cost minutes per variant on 2 cores), so the full
-SEED_STATEMENTS catalogue is judged on rigid curves only: a statement that needs another
-analysis is "not computed" on every variant and says so. Where a statement is a conjunction
+branch_rows solves any of the seed's five analyses (ANALYSIS_BY_KEY: the rigid blade, elastic
+flap-lag, flap-lag-torsion G = 0 and G = 1, modified flap-lag-torsion) with any theory; which
+branches are solved is the study script's choice, so a statement whose curves were not solved
+on a variant is "not computed" there and counts for nothing. Where a statement is a conjunction
 whose rigid half can be judged (10, 21), the rigid half is judged as its own row: if the rigid
 half differs, the statement differs whatever the elastic half does.
 
-Stall-onset metrics (hypothesis 1 of docs/correlation.md), on the rigid blade per collective:
+Stall-onset metrics (hypothesis 1 of docs/correlation.md), per analysis and collective:
 onset mu = the first mu at which |sigma_qs - sigma_lin| > CLOSE (0.03 1/s), and the trough =
 the mu of the least quasisteady damping in 0.1 <= mu <= 0.55 with its value [1/s].
 """
@@ -27,6 +27,7 @@ from casrotor.seed.statements.criteria import s_drop, s_trend
 from casrotor.seed.statements.query import CLOSE, CurveQuery, NotComputed
 
 RIGID = "rigid-flap-lag"
+ELASTIC = ("flap-lag", "flt-G0", "flt-G1", "modified-flt")  # the seed's elastic analyses
 SEED_MUS = tuple(round(0.05 * i, 2) for i in range(12))  # 0 .. 0.55, the seed figures' grid
 BRANCHES = tuple((aero, th) for aero in ("linear", "quasisteady") for th in (0.0, 3.0))
 # The rigid halves of conjunctions: (label, figure, text, criterion); the full statement needs
@@ -39,17 +40,22 @@ RIGID_HALVES = (
 )
 
 
-def branch_rows(variant, aero, theta0_deg, mus=SEED_MUS, intervals=40, degree=4):
-    """Tidy rows (casrotor.seed.curves format) of one rigid-blade branch of ``variant``: one per
-    point and Floquet mode; an unconverged point is one lag-1 row with converged False."""
+def branch_rows(variant, aero, theta0_deg, mus=SEED_MUS, intervals=40, degree=4, analysis=RIGID):
+    """Tidy rows (casrotor.seed.curves format) of one branch of ``variant``: ``analysis`` a key of
+    casrotor.seed.settings.ANALYSIS_BY_KEY (the rigid blade, flap-lag, flt-G0, flt-G1,
+    modified-flt), the theory's default spanwise mesh; one row per point and Floquet mode; an
+    unconverged point is one lag-1 row with converged False."""
     from casrotor.periodic.collocation import Collocation
     from casrotor.rotor.operating import OperatingPoint
+    from casrotor.seed.settings import ANALYSIS_BY_KEY
     from casrotor.sweep.continuation import continuation
-    base = OperatingPoint.from_degrees(mu=mus[0], alpha_s_deg=16.0, theta0_deg=theta0_deg, coupling=0.0, G=0.0)
-    branch = continuation(variant.rotor, base, "mu", list(mus), blade=variant.blade(RIGID, aero),
+    a = ANALYSIS_BY_KEY[analysis]
+    base = OperatingPoint.from_degrees(mu=mus[0], alpha_s_deg=16.0, theta0_deg=theta0_deg, coupling=0.0,
+                                       G=a.G or 0.0)
+    branch = continuation(variant.rotor, base, "mu", list(mus), blade=variant.blade(a.structure, aero),
                           method=Collocation(intervals=intervals, degree=degree))
     rows = []
-    common = {"analysis": RIGID, "aero": aero, "theta0_deg": float(theta0_deg), "accuracy_per_s": ""}
+    common = {"analysis": analysis, "aero": aero, "theta0_deg": float(theta0_deg), "accuracy_per_s": ""}
     for pt in branch.points:
         if pt.result is None:
             rows.append(common | {"mu": float(pt.value), "label": "lag-1", "damping_per_s": "",
@@ -75,13 +81,15 @@ def judge(rows) -> dict:
     return out
 
 
-def stall_metrics(rows) -> dict:
-    """Hypothesis-1 metrics per collective (module docstring): onset_mu_<th>, trough_mu_<th>,
-    trough_per_s_<th> (NaN where a curve is missing)."""
+def stall_metrics(rows, analysis=RIGID) -> dict:
+    """Hypothesis-1 metrics of ``analysis`` per collective (module docstring): onset_mu_<th>,
+    trough_mu_<th>, trough_per_s_<th>, prefixed "<analysis>_" for an analysis other than the
+    rigid blade (NaN where a curve is missing)."""
     curves = curves_from_rows(rows)
     out = {}
+    pre = "" if analysis == RIGID else f"{analysis}_"
     for th in (0.0, 3.0):
-        lin, qs = curves.get((RIGID, "linear", th)), curves.get((RIGID, "quasisteady", th))
+        lin, qs = curves.get((analysis, "linear", th)), curves.get((analysis, "quasisteady", th))
         onset = trough_mu = trough = math.nan
         if lin is not None and qs is not None:
             d = np.abs(qs.damping - np.interp(qs.mu, lin.mu, lin.damping))
@@ -91,27 +99,29 @@ def stall_metrics(rows) -> dict:
             if m.any():
                 i = int(np.argmin(np.where(m, qs.damping, np.inf)))
                 trough_mu, trough = float(qs.mu[i]), float(qs.damping[i])
-        out[f"onset_mu_{th:g}"], out[f"trough_mu_{th:g}"], out[f"trough_per_s_{th:g}"] = onset, trough_mu, trough
+        out[f"{pre}onset_mu_{th:g}"], out[f"{pre}trough_mu_{th:g}"], out[f"{pre}trough_per_s_{th:g}"] = (
+            onset, trough_mu, trough)
     return out
 
 
-def damping_at(rows, aero, theta0_deg, mu) -> float:
-    """Lag damping [1/s] of the rigid branch at one mu of the grid (NaN if unconverged)."""
+def damping_at(rows, aero, theta0_deg, mu, analysis=RIGID) -> float:
+    """Lag damping [1/s] of one branch (``analysis`` x ``aero`` x theta0) at one mu of the grid
+    (NaN if unconverged or not solved)."""
     for r in rows:
-        if (r["aero"] == aero and float(r["theta0_deg"]) == theta0_deg and abs(float(r["mu"]) - mu) < 1e-9
+        if (r["analysis"] == analysis and r["aero"] == aero and float(r["theta0_deg"]) == theta0_deg and abs(float(r["mu"]) - mu) < 1e-9
                 and r["label"] == "lag-1" and r["damping_per_s"] != ""):
             return float(r["damping_per_s"])
     return math.nan
 
 
-def robustness(verdicts: dict, oat: dict, nominal: dict) -> dict:
+def robustness(verdicts: dict, oat: dict, nominal: dict, missing="not computed on the rigid blade") -> dict:
     """Robustness verdict per statement id.
 
     verdicts: {variant id: {statement id: (verdict, evidence)}} over every variant run (nominal,
     one-at-a-time ends, joint sample); oat: {variant id: (unknown, value)} for the one-at-a-time
     variants; nominal: the nominal variant's verdicts. Returns {statement id: {"verdict": text,
     "counts": {verdict: n}, "flips": [(unknown, value, verdict)]}}: "agrees for all sampled
-    rotors" / "differs for all sampled rotors" / "not computed on the rigid blade" / "needs test
+    rotors" / "differs for all sampled rotors" / ``missing`` (no variant computed it) / "needs test
     data" / "mechanism, not checked" / "depends on X, Y" (X the unknowns whose one-at-a-time end
     changes the nominal verdict; "depends (joint sample only)" when only a joint sample flips it)."""
     out = {}
@@ -124,7 +134,7 @@ def robustness(verdicts: dict, oat: dict, nominal: dict) -> dict:
                  if verdicts[vid][sid][0] in ("agrees", "differs") and verdicts[vid][sid][0] != nom]
         if not judged:
             word = {"needs test data": "needs test data", "mechanism, not checked": "mechanism, not checked"}.get(
-                nom, "not computed on the rigid blade")
+                nom, missing)
         elif len(judged) == 1:
             word = f"{next(iter(judged))} for all sampled rotors"
             if sum(counts.values()) > sum(judged.values()):
