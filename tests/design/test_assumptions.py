@@ -189,3 +189,67 @@ def test_variant_stall_theory_reads_the_deformed_table(rotor):
     # the periodic spline smooths the 1-deg table by 0.5 deg: C_l,max is met to a few hundredths
     assert float(f(np.radians(table.alpha_deg[i]))) == pytest.approx(table.cl[i], abs=0.05)
     assert float(af.cd.numeric(0.0)) == pytest.approx(0.012, abs=1e-3)
+
+
+def _study_script():
+    import importlib.util
+    from pathlib import Path
+    path = Path(__file__).resolve().parents[2] / "scripts" / "assumption_study.py"
+    spec = importlib.util.spec_from_file_location("assumption_study", path)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def test_polar_gyration_variant_keeps_table1(rotor):
+    """k_m moves I_p = m (k_m c)^2 on the variant's own mass (here with a Lock number moved too);
+    GJ, K_phi and the flexure GJ follow, so the Table 1 frequencies of both elastic models move
+    only by the residual coupling (docs/assumptions.md, hypothesis 2: 0.26-0.32 %)."""
+    v = make_variant(rotor, {"polar_gyration_per_chord": 0.3, "lock_number": 7.0})
+    m, c = v.rotor.blade.mass_per_length_kg_m, v.rotor.geometry.chord_m
+    assert v.rotor.extra["elastic_blade"]["polar_inertia_kg_m"] == pytest.approx(m * (0.3 * c) ** 2, rel=1e-12)
+    assert nominal_values(v.rotor)["polar_gyration_per_chord"] == pytest.approx(0.3, rel=1e-12)
+    # 1 %: the tolerance the structure identification holds Table 1 to (scripts/identify_structure.py)
+    assert 0.0 < v.frequency_change < 0.01
+    assert make_variant(rotor, {"lock_number": 7.0}).frequency_change == 0.0
+    with pytest.raises(InputError, match="hinge offset"):
+        make_variant(rotor, {"polar_gyration_per_chord": 0.3, "hinge_offset": 0.08})
+
+
+def test_elastic_schedule_solves_each_unknown_only_where_it_acts(rotor):
+    from casrotor.seed.settings import ANALYSIS_BY_KEY
+    study = _study_script()
+    plan, tasks = study.elastic_plan(rotor)
+    ids = [p[0] for p in plan]
+    assert len(ids) == len(set(ids)) and ids[0] == "nominal"
+    assert {p[2][0] for p in plan if p[2]} <= set(study.ELASTIC_UNKNOWNS)
+    keys = [(t[0], t[6], t[2], t[3]) for t in tasks]
+    assert len(keys) == len(set(keys))  # no branch solved twice
+    for vid, values, aero, th, mus, intervals, analysis in tasks:
+        assert analysis in ANALYSIS_BY_KEY and intervals == study.ELASTIC_INTERVALS[aero]
+        # the table shift and the ONERA set do not enter linear theory; dynamic stall: rigid blade only
+        if "stall_angle_shift_deg" in values or "onera_set" in values:
+            assert aero != "linear"
+        if "onera_set" in values or aero == "dynamic-stall":
+            assert aero == "dynamic-stall" and analysis == "rigid-flap-lag"
+    # every elastic analysis of the nominal rotor with both linear and quasisteady theory
+    for analysis in ("flap-lag", "flt-G0", "flt-G1", "modified-flt"):
+        for aero in ("linear", "quasisteady"):
+            assert ("nominal", analysis, aero, 3.0) in keys
+    walls = study.wall_table({"nominal__flt-G1__linear__0.json": 10.0, "nominal__linear__3.json": 2.0,
+                              "oat_cd0=0.008__flt-G1__linear__0.json": 20.0})
+    assert walls["flt-G1 linear theta0=0"] == {"n": 2, "mean": 15.0, "min": 10.0, "max": 20.0}
+    assert walls["rigid-flap-lag linear theta0=3"]["n"] == 1
+
+
+@pytest.mark.slow
+def test_elastic_branch_is_judged_by_its_statements(rotor):
+    from casrotor.design.verdict_robustness import damping_at
+    rows = branch_rows(make_variant(rotor, {}), "linear", 0.0, (0.0, 0.15, 0.3), intervals=8, degree=3,
+                       analysis="flap-lag")
+    assert {r["analysis"] for r in rows} == {"flap-lag"}
+    assert math.isfinite(damping_at(rows, "linear", 0.0, 0.15, "flap-lag"))
+    assert math.isnan(damping_at(rows, "linear", 0.0, 0.15))  # no rigid branch in these rows
+    v = judge(rows)
+    assert v["1"][0] in ("agrees", "differs")    # flap-lag, linear, theta0 = 0
+    assert v["0"][0] == "not computed"           # the rigid blade was not solved
