@@ -3,6 +3,11 @@
 one-at-a-time stall metrics (hypothesis 1) and the flip thresholds.
 
     python scripts/assumption_report.py assumption_study [assumption_h2/h2.json] > /tmp/tables.md
+    python scripts/assumption_report.py --elastic assumption_elastic > /tmp/elastic.md
+
+--elastic (an output folder of ``assumption_study.py --elastic``): the robustness table, the
+stall metrics of the rigid blade and flt-G1, the verdict changes per variant and the wall time
+per branch.
 """
 
 from __future__ import annotations
@@ -24,7 +29,7 @@ def _texts():
 
 def robustness_table(out):
     texts = _texts()
-    lines = ["| # | Fig. | seed statement | rigid-blade verdict (nominal) | over the sampled rotors | verdict counts | one-at-a-time ends that flip it |",
+    lines = ["| # | Fig. | seed statement | verdict (nominal) | over the sampled rotors | verdict counts | one-at-a-time ends that flip it |",
              "|---|---|---|---|---|---|---|"]
     for r in read_csv(f"{out}/robustness.csv"):
         fig, text = texts[r["statement"]]
@@ -33,14 +38,13 @@ def robustness_table(out):
     return "\n".join(lines) + "\n"
 
 
-def metrics_table(out):
-    cols = ("onset_mu_0", "trough_mu_0", "trough_per_s_0", "onset_mu_3", "trough_mu_3", "trough_per_s_3",
-            "s0", "s11", "s10R", "s21R")
+def metrics_table(out, cols=("onset_mu_0", "trough_mu_0", "trough_per_s_0", "onset_mu_3", "trough_mu_3",
+                              "trough_per_s_3", "s0", "s11", "s10R", "s21R")):
     lines = ["| variant | " + " | ".join(cols) + " |", "|---" * (len(cols) + 1) + "|"]
     for r in read_csv(f"{out}/variants.csv"):
         cells = []
         for c in cols:
-            v = r[c]
+            v = r.get(c, "")
             try:
                 cells.append(f"{float(v):.3g}")
             except ValueError:
@@ -58,6 +62,29 @@ def flips_table(out):
     for r in rows:
         lines.append(f"| {r['statement']} | {r['unknown']} | {float(r['nominal_side']):.4g} ({r['verdict_nominal_side']}) | "
                      f"{float(r['flipped_side']):.4g} ({r['verdict_flipped_side']}) | {r['evaluations']} |")
+    return "\n".join(lines) + "\n"
+
+
+def changes_table(out):
+    """Per variant: the statements whose verdict (agrees/differs) is not the nominal rotor's, and
+    how many statements were judged on it."""
+    rows = read_csv(f"{out}/variants.csv")
+    nominal = next(r for r in rows if r["variant"] == "nominal")
+    sids = [k for k in nominal if k.startswith("s") and k[1:2].isdigit()]
+    lines = ["| variant | statements judged (agrees/differs on both) | verdict changed from nominal |", "|---|---|---|"]
+    for r in rows:
+        judged = [k for k in sids if r[k] in ("agrees", "differs") and nominal[k] in ("agrees", "differs")]
+        changed = [f"{k[1:]} ({nominal[k]} -> {r[k]})" for k in judged if r[k] != nominal[k]]
+        lines.append(f"| {r['variant']} | {len(judged)} | {'; '.join(changed) or 'none'} |")
+    return "\n".join(lines) + "\n"
+
+
+def walls_table(out):
+    import json
+    walls = json.load(open(f"{out}/summary.json")).get("branch_wall_time_s", {})
+    lines = ["| branch (analysis, theory, theta0) | solved | mean [s] | min [s] | max [s] |", "|---|---|---|---|---|"]
+    for k, w in walls.items():
+        lines.append(f"| {k} | {w['n']} | {w['mean']:.0f} | {w['min']:.0f} | {w['max']:.0f} |")
     return "\n".join(lines) + "\n"
 
 
@@ -93,6 +120,16 @@ def h2_table(path):
 
 def main(argv=None):
     args = sys.argv[1:] if argv is None else argv
+    if args and args[0] == "--elastic":
+        out = args[1]
+        print("## Robustness (elastic study)\n\n" + robustness_table(out))
+        cols = ("onset_mu_0", "trough_mu_0", "onset_mu_3", "trough_mu_3", "flt-G1_onset_mu_0", "flt-G1_trough_mu_0",
+                "flt-G1_trough_per_s_0", "flt-G1_onset_mu_3", "flt-G1_trough_mu_3")
+        print("## Stall metrics per variant\n\n" + metrics_table(out, cols))
+        print("## Verdict changes\n\n" + changes_table(out))
+        print("## Flips\n\n" + flips_table(out))
+        print("## Wall time per branch\n\n" + walls_table(out))
+        return 0
     out = args[0] if args else "assumption_study"
     print("## Ranges\n\n" + ranges_markdown(load_rotor()))
     print("## Robustness\n\n" + robustness_table(out))

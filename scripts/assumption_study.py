@@ -56,20 +56,28 @@ ELASTIC_MUS = (0.0, 0.15, 0.3, 0.45, 0.55)
 # criteria's CLOSE = 0.03 1/s. Stall theories: 40, which casrotor.blade.defaults documents as
 # 1.7e-4 to 7.7e-4 1/s off the converged damping at stalled points (below 1e-3).
 ELASTIC_INTERVALS = {"linear": 20, "quasisteady": 40, "dynamic-stall": 40}
+# A point that does not converge costs (starts x (halvings + 1) x max_iter) IPOPT iterations:
+# flt-G0, linear, theta0 = 3, mu 0.45 -> 0.55 (a split lag pair, a gap in docs/correlation.md
+# too) took 160 s to give up at 40 iterations and 3 halvings on the shared cores. Good solves
+# need 4-8 iterations cold and 3-4 warm (casrotor.blade.solve_budgets), so 30 keeps a margin of
+# almost 4 over the worst cold solve (the dynamic-stall theories keep their own limit, 40); one
+# halving lets a 0.15 step go through an intermediate point.
+ELASTIC_MAX_ITER = {"linear": 30, "quasisteady": 30}
+ELASTIC_HALVINGS = 1
 ALL_ANALYSES = (RIGID,) + ELASTIC
 # Stages in the order they are solved: (theory, analyses, collectives, variants). A variant is
 # "nominal" or an unknown (both ends of its range). Linear theory first for the unknowns that
 # keep the elastic tables consistent (the Lock number scales every stiffness; C_m0 and the polar
-# radius of gyration reach the torsion equations; C_l0), then quasisteady stall for the nominal
-# rotor and the stall-angle shift (hypothesis 1 on the elastic analyses), then the rigid blade
-# with dynamic stall and the identified ONERA set, then the rest. The hinge offset, the lag
+# radius of gyration reach the torsion equations), the rigid blade with dynamic stall and the
+# identified ONERA set (4 branches), quasisteady stall for the nominal rotor and the stall-angle
+# shift (hypothesis 1 on the elastic analyses), then the rest. The hinge offset, the lag
 # structural damping and the hinge sequence belong to the rigid blade only (the rigid study).
 ELASTIC_SCHEDULE = (
-    ("linear", ALL_ANALYSES, (0.0, 3.0), ("nominal", "lock_number", "cm0", "polar_gyration_per_chord", "cl0")),
+    ("linear", ALL_ANALYSES, (0.0, 3.0), ("nominal", "lock_number", "cm0", "polar_gyration_per_chord")),
     ("dynamic-stall", (RIGID,), (0.0,), ("nominal", "onera_set")),
     ("quasisteady", ALL_ANALYSES, (0.0, 3.0), ("nominal", "stall_angle_shift_deg")),
+    ("linear", ALL_ANALYSES, (0.0, 3.0), ("cl0", "cd0")),
     ("dynamic-stall", (RIGID,), (0.0,), ("stall_angle_shift_deg", "lock_number")),
-    ("linear", ALL_ANALYSES, (0.0, 3.0), ("cd0",)),
     ("quasisteady", ALL_ANALYSES, (0.0, 3.0), ("lock_number", "cm0", "polar_gyration_per_chord", "cl0", "cd0")),
     ("dynamic-stall", (RIGID,), (3.0,), ("nominal", "onera_set", "stall_angle_shift_deg", "lock_number")),
 )
@@ -121,8 +129,9 @@ def solve_task(task):
     from casrotor.rotor import load_rotor
     vid, values, aero, th, mus, intervals = task[:6]
     analysis = task[6] if len(task) > 6 else RIGID
+    budget = {"max_iter": ELASTIC_MAX_ITER.get(aero), "max_halvings": ELASTIC_HALVINGS} if len(task) > 6 else {}
     t0 = time.perf_counter()
-    rows = branch_rows(make_variant(load_rotor(), values), aero, th, mus, intervals, analysis=analysis)
+    rows = branch_rows(make_variant(load_rotor(), values), aero, th, mus, intervals, analysis=analysis, **budget)
     return vid, rows, time.perf_counter() - t0
 
 
@@ -292,12 +301,15 @@ def flip_task(task):
     from casrotor.rotor import load_rotor
     sid, name, x_nom, x_end, v_nom, branches, mus, intervals, steps = task
     rotor, seen = load_rotor(), []
+    elastic = isinstance(intervals, dict)
 
     def evaluate(x):
         variant = make_variant(rotor, {name: x})
         rows = [r for analysis, aero, th in branches
-                for r in branch_rows(variant, aero, th, mus, intervals[aero] if isinstance(intervals, dict) else intervals,
-                                     analysis=analysis)]
+                for r in branch_rows(variant, aero, th, mus, intervals[aero] if elastic else intervals,
+                                     analysis=analysis,
+                                     **({"max_iter": ELASTIC_MAX_ITER.get(aero), "max_halvings": ELASTIC_HALVINGS}
+                                        if elastic else {}))]
         v = judge(rows)[sid][0]
         seen.append((x, v))
         return v

@@ -40,11 +40,15 @@ RIGID_HALVES = (
 )
 
 
-def branch_rows(variant, aero, theta0_deg, mus=SEED_MUS, intervals=40, degree=4, analysis=RIGID):
+def branch_rows(variant, aero, theta0_deg, mus=SEED_MUS, intervals=40, degree=4, analysis=RIGID,
+                max_iter=None, max_halvings=3):
     """Tidy rows (casrotor.seed.curves format) of one branch of ``variant``: ``analysis`` a key of
     casrotor.seed.settings.ANALYSIS_BY_KEY (the rigid blade, flap-lag, flt-G0, flt-G1,
     modified-flt), the theory's default spanwise mesh; one row per point and Floquet mode; an
-    unconverged point is one lag-1 row with converged False."""
+    unconverged point is one lag-1 row with converged False. max_iter: IPOPT iterations per
+    solve (None: the theory's default, casrotor.blade.solve_budgets); max_halvings: step
+    halvings of the continuation before a point is given up."""
+    from casrotor.blade.solve_budgets import default_max_iter
     from casrotor.periodic.collocation import Collocation
     from casrotor.rotor.operating import OperatingPoint
     from casrotor.seed.settings import ANALYSIS_BY_KEY
@@ -53,7 +57,9 @@ def branch_rows(variant, aero, theta0_deg, mus=SEED_MUS, intervals=40, degree=4,
     base = OperatingPoint.from_degrees(mu=mus[0], alpha_s_deg=16.0, theta0_deg=theta0_deg, coupling=0.0,
                                        G=a.G or 0.0)
     branch = continuation(variant.rotor, base, "mu", list(mus), blade=variant.blade(a.structure, aero),
-                          method=Collocation(intervals=intervals, degree=degree))
+                          method=Collocation(intervals=intervals, degree=degree,
+                                             max_iter=max_iter or default_max_iter(aero)),
+                          max_halvings=max_halvings)
     rows = []
     common = {"analysis": analysis, "aero": aero, "theta0_deg": float(theta0_deg), "accuracy_per_s": ""}
     for pt in branch.points:
