@@ -54,7 +54,8 @@ def metrics_table(out, cols=("onset_mu_0", "trough_mu_0", "trough_per_s_0", "ons
 
 
 def flips_table(out):
-    rows = read_csv(f"{out}/flips.csv")
+    import os
+    rows = read_csv(f"{out}/flips.csv") if os.path.isfile(f"{out}/flips.csv") else []
     if not rows:
         return "(no continuous one-at-a-time flip to bisect)\n"
     lines = ["| statement | unknown | last value with the nominal verdict | first value with the other | evaluations |",

@@ -337,6 +337,8 @@ def parse_args(argv):
                     help="the five analyses one unknown at a time (ELASTIC_SCHEDULE, coarse mu grid)")
     ap.add_argument("--judge-only", action="store_true",
                     help="solve nothing: judge the branches already in --out/tasks")
+    ap.add_argument("--bisect", action="store_true",
+                    help="with --judge-only: still bisect the flips found (this solves branches)")
     return ap.parse_args(argv)
 
 
@@ -431,7 +433,9 @@ def main(argv=None):
                 tornado_plot(trows, aero, os.path.join(d, tornado_name(analysis, aero)), analysis, tmus)
     write_variants(args.out, plan, rows, verdicts, rotor, names, analyses if args.elastic else (RIGID,))
     write_robustness(args.out, rob, verdicts)
-    if not args.judge_only:
+    if args.judge_only and not args.bisect:
+        write_csv(os.path.join(args.out, "flips.csv"), [], ["statement", "unknown", "nominal_side", "flipped_side"])
+    else:
         bisect_flips(args, rob, verdicts, rows, rotor, mus, log)
     summary = {"variants": len(plan), "branches": len(tasks), "branches_on_disk": len(walls),
                "branch_wall_s": t_branches, "total_wall_s": time.perf_counter() - t_start,
