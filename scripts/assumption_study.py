@@ -369,9 +369,11 @@ def bisect_flips(args, rob, verdicts, rows, rotor, mus, log):
         log(f"bisecting {len(ftasks)} flip(s)")
         with ProcessPoolExecutor(max_workers=args.workers, mp_context=get_context("spawn")) as pool:
             for sid, u, a, b, va, vb, seen in pool.map(flip_task, ftasks):
+                branches = next(t[5] for t in ftasks if t[0] == sid and t[1] == u)
                 frows.append({"statement": sid, "unknown": u, "nominal_side": a, "flipped_side": b,
                               "verdict_nominal_side": va, "verdict_flipped_side": vb or "",
-                              "evaluations": "; ".join(f"{x:.6g}:{v}" for x, v in seen)})
+                              "evaluations": "; ".join(f"{x:.6g}:{v}" for x, v in seen),
+                              "branches": "; ".join(f"{an}/{aero}/{th:g}" for an, aero, th in branches)})
     write_csv(os.path.join(args.out, "flips.csv"), frows,
               list(frows[0]) if frows else ["statement", "unknown", "nominal_side", "flipped_side"])
 

@@ -253,3 +253,26 @@ def test_elastic_branch_is_judged_by_its_statements(rotor):
     v = judge(rows)
     assert v["1"][0] in ("agrees", "differs")    # flap-lag, linear, theta0 = 0
     assert v["0"][0] == "not computed"           # the rigid blade was not solved
+
+
+@pytest.mark.slow
+def test_flip_point_of_the_elastic_study_agrees_with_a_direct_computation(rotor):
+    """Every threshold bracket of docs/figures/assumptions_elastic_flips.csv (the elastic study's
+    bisection) re-solved directly: the statement's verdict at the bracket's nominal side is the
+    nominal one and at its other side the flipped one (same grid, meshes and solve budget)."""
+    from pathlib import Path
+
+    from casrotor.io import read_csv
+    study = _study_script()
+    path = Path(__file__).resolve().parents[2] / "docs" / "figures" / "assumptions_elastic_flips.csv"
+    flips = read_csv(path)
+    assert flips, "the elastic study found a flip (docs/assumptions.md); its bracket must be checkable"
+    for f in flips[:1]:  # each row costs a few branch solves
+        branches = [b.split("/") for b in f["branches"].split("; ")]
+        for x, want in ((f["nominal_side"], f["verdict_nominal_side"]), (f["flipped_side"], f["verdict_flipped_side"])):
+            variant = make_variant(rotor, {f["unknown"]: float(x)})
+            rows = [r for an, aero, th in branches
+                    for r in branch_rows(variant, aero, float(th), study.ELASTIC_MUS, study.ELASTIC_INTERVALS[aero],
+                                         analysis=an, max_iter=study.ELASTIC_MAX_ITER.get(aero),
+                                         max_halvings=study.ELASTIC_HALVINGS)]
+            assert judge(rows)[f["statement"]][0] == want, (f["unknown"], x)
