@@ -67,22 +67,41 @@ ELASTIC_HALVINGS = 1
 ALL_ANALYSES = (RIGID,) + ELASTIC
 # Stages in the order they are solved: (theory, analyses, collectives, variants). A variant is
 # "nominal" or an unknown (both ends of its range). Linear theory first for the unknowns that
-# keep the elastic tables consistent (the Lock number scales every stiffness; C_m0 and the polar
-# radius of gyration reach the torsion equations), the rigid blade with dynamic stall and the
+# keep the elastic tables consistent (the Lock number scales every stiffness; C_m0 reaches the
+# torsion equations), the rigid blade with dynamic stall and the
 # identified ONERA set (4 branches), quasisteady stall for the nominal rotor and the stall-angle
-# shift (hypothesis 1 on the elastic analyses), then the rest. The hinge offset, the lag
+# shift (hypothesis 1 on the elastic analyses), then the polar radius of gyration (its effect on
+# the G band was measured separately, scripts/assumption_h2.py) and the rest. The hinge offset, the lag
 # structural damping and the hinge sequence belong to the rigid blade only (the rigid study).
 ELASTIC_SCHEDULE = (
-    ("linear", ALL_ANALYSES, (0.0, 3.0), ("nominal", "lock_number", "cm0", "polar_gyration_per_chord")),
+    ("linear", ALL_ANALYSES, (0.0, 3.0), ("nominal", "lock_number", "cm0")),
     ("dynamic-stall", (RIGID,), (0.0,), ("nominal", "onera_set")),
     ("quasisteady", ALL_ANALYSES, (0.0, 3.0), ("nominal", "stall_angle_shift_deg")),
-    ("linear", ALL_ANALYSES, (0.0, 3.0), ("cl0", "cd0")),
+    ("linear", ALL_ANALYSES, (0.0, 3.0), ("polar_gyration_per_chord", "cl0", "cd0")),
     ("dynamic-stall", (RIGID,), (0.0,), ("stall_angle_shift_deg", "lock_number")),
     ("quasisteady", ALL_ANALYSES, (0.0, 3.0), ("lock_number", "cm0", "polar_gyration_per_chord", "cl0", "cd0")),
     ("dynamic-stall", (RIGID,), (3.0,), ("nominal", "onera_set", "stall_angle_shift_deg", "lock_number")),
 )
+# Unknowns that act on some theories only: the table deformation (stall-angle shift) reaches the
+# stall theories, the ONERA set dynamic stall; such a variant's other branches are the nominal
+# rotor's by construction, so they are not solved again but taken from the nominal rotor when
+# its statements are judged (a statement comparing linear with stall theory then has both).
+ACTS_ON = {"stall_angle_shift_deg": ("quasisteady", "dynamic-stall"), "onera_set": ("dynamic-stall",)}
 ELASTIC_UNKNOWNS = ("lock_number", "cd0", "stall_angle_shift_deg", "cl0", "cm0", "polar_gyration_per_chord",
                     "onera_set")
+
+
+def with_nominal_branches(rows, plan):
+    """{variant id: rows} for judging: a variant of an ACTS_ON unknown gets the nominal rotor's
+    branches of the theories the unknown does not act on (those it lacks)."""
+    out = dict(rows)
+    for vid, _values, oat in plan:
+        if oat is None or oat[0] not in ACTS_ON or vid not in rows:
+            continue
+        have = {(r["analysis"], r["aero"], float(r["theta0_deg"])) for r in rows[vid]}
+        out[vid] = rows[vid] + [r for r in rows.get("nominal", []) if r["aero"] not in ACTS_ON[oat[0]]
+                                and (r["analysis"], r["aero"], float(r["theta0_deg"])) not in have]
+    return out
 
 
 def _vid(name, end):
@@ -422,7 +441,8 @@ def main(argv=None):
     rows, walls = run_tasks(tasks, args.out, args.workers, args.resume, log, args.judge_only)
     t_branches = time.perf_counter() - t_start
     plan = [p for p in plan if p[0] in rows]  # --judge-only: variants with at least one branch
-    verdicts = {vid: judge(rows[vid]) for vid, _, _ in plan}
+    judged = with_nominal_branches(rows, plan) if args.elastic else rows
+    verdicts = {vid: judge(judged[vid]) for vid, _, _ in plan}
     oat = {vid: o for vid, _, o in plan if o is not None}
     rob = robustness(verdicts, oat, verdicts["nominal"], missing)
     wanted = [a for a in aeros if a in args.exact_theories.split(",")]
@@ -433,7 +453,7 @@ def main(argv=None):
         for aero in aeros:
             for d in filter(None, (args.out, args.figures_dir)):
                 tornado_plot(trows, aero, os.path.join(d, tornado_name(analysis, aero)), analysis, tmus)
-    write_variants(args.out, plan, rows, verdicts, rotor, names, analyses if args.elastic else (RIGID,))
+    write_variants(args.out, plan, judged, verdicts, rotor, names, analyses if args.elastic else (RIGID,))
     write_robustness(args.out, rob, verdicts)
     if args.judge_only and not args.bisect:
         write_csv(os.path.join(args.out, "flips.csv"), [], ["statement", "unknown", "nominal_side", "flipped_side"])

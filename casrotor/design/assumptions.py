@@ -111,8 +111,9 @@ UNKNOWNS = (
             "I_p = m k_m^2; rotor-blade sections have k_m = 0.2-0.3 c; Table 1 cannot identify it "
             "(frequencies depend on GJ/I_p, K_phi/I_p only)",
             "flap-lag-torsion and modified models",
-            "GJ and K_phi would scale with I_p (torsion frequencies unchanged); not implemented, "
-            "not run in the study"),
+            "GJ, K_phi and the flexure GJ scale with I_p (casrotor.design.flexure_variants."
+            "with_polar_gyration; the Table 1 frequencies move by at most 0.32 %); in the elastic "
+            "study (scripts/assumption_study.py --elastic)"),
     Unknown("onera_set", "-", None, None,
             "no oscillating-airfoil data for the 23012 at Re 2e5: the NACA 0012 literature "
             "forms (the default) or the casrotor-identified NACA 0012 laws",
@@ -120,7 +121,8 @@ UNKNOWNS = (
 )
 
 # The unknowns the rigid-blade study varies (scripts/assumption_study.py): the others need the
-# elastic models (re-identification by least squares, minutes per variant) or dynamic stall.
+# elastic models (re-identification by least squares, minutes per variant) or dynamic stall;
+# the elastic study (--elastic) varies its own list (ELASTIC_UNKNOWNS of the script).
 RIGID_STUDY = ("lock_number", "hinge_offset", "cd0", "stall_angle_shift_deg", "cl0", "cm0",
                "lag_damping_ratio", "hinge_sequence")
 
