@@ -276,3 +276,22 @@ def test_flip_point_of_the_elastic_study_agrees_with_a_direct_computation(rotor)
                                          analysis=an, max_iter=study.ELASTIC_MAX_ITER.get(aero),
                                          max_halvings=study.ELASTIC_HALVINGS)]
             assert judge(rows)[f["statement"]][0] == want, (f["unknown"], x)
+
+
+def test_partial_variants_borrow_only_the_branches_their_unknown_cannot_change():
+    study = _study_script()
+
+    def row(an, aero, th):
+        return {"analysis": an, "aero": aero, "theta0_deg": th, "mu": 0.0, "label": "lag-1"}
+    nominal = [row("flt-G1", "linear", 0.0), row("flt-G1", "quasisteady", 0.0), row("rigid-flap-lag", "dynamic-stall", 0.0)]
+    rows = {"nominal": nominal, "oat_stall_angle_shift_deg=2": [row("flt-G1", "quasisteady", 0.0)],
+            "oat_onera_set=x": [row("rigid-flap-lag", "dynamic-stall", 0.0)], "oat_cm0=0": [row("flt-G1", "linear", 0.0)]}
+    plan = [("nominal", {}, None), ("oat_stall_angle_shift_deg=2", {}, ("stall_angle_shift_deg", 2.0)),
+            ("oat_onera_set=x", {}, ("onera_set", "x")), ("oat_cm0=0", {}, ("cm0", 0.0))]
+    out = study.with_nominal_branches(rows, plan)
+    key = lambda rs: sorted((r["analysis"], r["aero"]) for r in rs)  # noqa: E731
+    # the stall shift gets the nominal linear branch, not the nominal quasisteady or dynamic-stall ones
+    assert key(out["oat_stall_angle_shift_deg=2"]) == [("flt-G1", "linear"), ("flt-G1", "quasisteady")]
+    assert key(out["oat_onera_set=x"]) == [("flt-G1", "linear"), ("flt-G1", "quasisteady"),
+                                           ("rigid-flap-lag", "dynamic-stall")]
+    assert out["oat_cm0=0"] == rows["oat_cm0=0"]  # C_m0 acts on every theory: nothing borrowed
