@@ -237,8 +237,18 @@ def tornado_rows(rows, plan, nominal_rows, exact, aeros, mus, analyses=(RIGID,))
                             lin = g[name] * (end - nominal[name])
                         out.append({"unknown": name, "value": end, "analysis": analysis, "aero": aero,
                                     "theta0_deg": th, "mu": mu, "d_damping_per_s": s1 - s0,
-                                    "linear_prediction_per_s": lin})
+                                    "linear_prediction_per_s": lin,
+                                    "tracking_flagged": _flagged(nominal_rows, analysis, aero, th, mu)
+                                    or _flagged(rows[vid], analysis, aero, th, mu)})
     return out
+
+
+def _flagged(rows, analysis, aero, th, mu):
+    """True if the continuation flagged its lag-mode tracking at this point (a mode switch or
+    split pair: a bar there is not a sensitivity)."""
+    return any(r["analysis"] == analysis and r["aero"] == aero and float(r["theta0_deg"]) == th
+               and abs(float(r["mu"]) - mu) < 1e-9 and r["label"] == "lag-1" and r.get("tracking", "ok") != "ok"
+               for r in rows)
 
 
 def tornado_plot(trows, aero, path, analysis=RIGID, mus=TORNADO_MUS):
@@ -267,7 +277,9 @@ def tornado_plot(trows, aero, path, analysis=RIGID, mus=TORNADO_MUS):
                 for e, r in enumerate(ends):
                     d = float(r["d_damping_per_s"])
                     if math.isfinite(d):
-                        ax.barh(k + (0.2 if e else -0.2), d, height=0.38, color="C1" if e else "C0")
+                        flagged = str(r.get("tracking_flagged", "False")) == "True"  # hatched: not a sensitivity
+                        ax.barh(k + (0.2 if e else -0.2), d, height=0.38, color="C1" if e else "C0",
+                                hatch="///" if flagged else None, alpha=0.45 if flagged else 1.0)
                     lin = float(r["linear_prediction_per_s"])
                     if math.isfinite(lin):
                         ax.plot(lin, k + (0.2 if e else -0.2), "kx", ms=5)
@@ -276,7 +288,7 @@ def tornado_plot(trows, aero, path, analysis=RIGID, mus=TORNADO_MUS):
             ax.set_title(f"theta0 = {th:g} deg, mu = {mu:g}", fontsize=9)
             ax.set_xlabel("change of lag damping [1/s]", fontsize=8)
     fig.suptitle(f"{analysis}, {aero}: lag damping change from nominal at the range ends (blue: first non-nominal end, "
-                 f"orange: second; x: exact sensitivity times the step)", fontsize=10)
+                 f"orange: second; hatched: lag-mode tracking flagged; x: exact sensitivity times the step)", fontsize=9)
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)
