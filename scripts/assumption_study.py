@@ -368,6 +368,8 @@ def parse_args(argv):
                     help="the five analyses one unknown at a time (ELASTIC_SCHEDULE, coarse mu grid)")
     ap.add_argument("--judge-only", action="store_true",
                     help="solve nothing: judge the branches already in --out/tasks")
+    ap.add_argument("--bisect-statements", default="",
+                    help="comma-separated statement ids whose flips are bisected (default: the first --max-flips)")
     ap.add_argument("--bisect", action="store_true",
                     help="with --judge-only: still bisect the flips found (this solves branches)")
     return ap.parse_args(argv)
@@ -390,8 +392,9 @@ def bisect_flips(args, rob, verdicts, rows, rotor, mus, log):
     flipping end (rigid branches the statement reads only); writes flips.csv."""
     used = statement_branches(rows["nominal"])
     nominal = nominal_values(rotor)
+    only = set(filter(None, args.bisect_statements.split(",")))
     flips = [(sid, u, val, verdicts["nominal"][sid][0]) for sid, r in rob.items() for u, val, _ in r["flips"]
-             if not unknown(u).discrete][: args.max_flips]
+             if not unknown(u).discrete and (not only or sid in only)][: args.max_flips]
     intervals = ELASTIC_INTERVALS if args.elastic else args.intervals
     ftasks = [(sid, u, nominal[u], val, vn, sorted(used[sid]), mus, intervals, args.bisect_steps)
               for sid, u, val, vn in flips]
