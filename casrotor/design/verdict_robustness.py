@@ -137,7 +137,8 @@ def robustness(verdicts: dict, oat: dict, nominal: dict, missing="not computed o
             counts[v[sid][0]] = counts.get(v[sid][0], 0) + 1
         judged = {k: n for k, n in counts.items() if k in ("agrees", "differs")}
         flips = [(u, val, verdicts[vid][sid][0]) for vid, (u, val) in oat.items()
-                 if verdicts[vid][sid][0] in ("agrees", "differs") and verdicts[vid][sid][0] != nom]
+                 if nom in ("agrees", "differs") and verdicts[vid][sid][0] in ("agrees", "differs")
+                 and verdicts[vid][sid][0] != nom]
         if not judged:
             word = {"needs test data": "needs test data", "mechanism, not checked": "mechanism, not checked"}.get(
                 nom, missing)
