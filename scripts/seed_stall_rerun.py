@@ -1,0 +1,92 @@
+"""The seed's Figs. 9 and 10 branches (flap-lag-torsion G = 1, G = 0, modified) recomputed on a
+grid and mesh of one's choice, for the dynamic-stall rerun of issue 13 item 6 (ONERA with the
+identified or literature coefficients, Beddoes-Leishman as a fourth theory).
+
+``casrotor figures`` fixes the mu grid (0.05 steps, or --quick's 0.1 steps on a 16 x 3 mesh that
+is too coarse for the identified set, docs/correlation.md); this script takes the grid, the
+collectives and the branches as options and runs serially (one process, so that it can share a
+loaded machine), writing the same outputs as ``casrotor figures`` (CSV, branch files for
+--resume, figures, statements, manifest):
+
+    python scripts/seed_stall_rerun.py --rotor ROTOR.toml --out DIR \\
+        --branches flt-G1:beddoes-leishman,flt-G1:dynamic-stall --mus 0,0.1,0.2,0.3,0.4,0.5 \\
+        --intervals 40 --collectives 0,3
+
+Several runs into different folders can be joined and judged together with
+``--merge DIR1,DIR2,.. --out DIR`` (rows of the later folders replace rows of the same branch in
+earlier ones), which replots and judges the joined CSV without solving.
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import os
+import sys
+
+
+def _floats(text):
+    return tuple(float(x) for x in text.split(",") if x.strip())
+
+
+def main(argv=None) -> int:
+    from casrotor.errors import InputError
+    from casrotor.seed.settings import FigureSettings
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("--out", required=True)
+    p.add_argument("--rotor", default=None, help="rotor TOML (default: the shipped rotor)")
+    p.add_argument("--branches", default="", help="analysis:theory pairs, comma-separated")
+    p.add_argument("--mus", default="0,0.1,0.2,0.3,0.4,0.5")
+    p.add_argument("--collectives", default="0,3", help="theta0 values [deg]")
+    p.add_argument("--intervals", type=int, default=None, help="default: the theory's (80 stall)")
+    p.add_argument("--mesh-check", action="store_true")
+    p.add_argument("--resume", action="store_true")
+    p.add_argument("--merge", default="", help="folders whose seed_figures.csv to join and judge")
+    a = p.parse_args(argv)
+    try:
+        if a.merge:
+            return _merge(a.merge.split(","), a.out, _floats(a.mus), _floats(a.collectives))
+        pairs = tuple(tuple(b.split(":")) for b in a.branches.split(",") if b)
+        if not pairs or any(len(b) != 2 for b in pairs):
+            raise InputError(f"--branches: expected analysis:theory pairs, got {a.branches!r}")
+        settings = FigureSettings(mus=_floats(a.mus), collectives_deg=_floats(a.collectives),
+                                  branches=pairs, intervals=a.intervals, mesh_check=a.mesh_check,
+                                  rotor=a.rotor, name="stall-rerun", verbose=True)
+        from casrotor.seed.run import run_figures
+        from casrotor.sweep.executors import make_executor
+        m = run_figures(a.out, settings, executor=make_executor("serial"), resume=a.resume,
+                        formats=("png",))
+        return 0 if m["unconverged_points"] == 0 else 3
+    except InputError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+
+
+def _merge(folders, out, mus, collectives) -> int:
+    """Join the CSVs of ``folders`` (a later folder's branch replaces an earlier one's) and
+    replot/judge them into ``out``."""
+    from casrotor.seed.run import replot
+    from casrotor.seed.settings import FigureSettings
+    rows, header = {}, None
+    for f in folders:
+        with open(os.path.join(f, "seed_figures.csv"), newline="") as fh:
+            r = csv.DictReader(fh)
+            header = r.fieldnames
+            got = {}
+            for row in r:
+                key = (row["analysis"], row["aero"], row["theta0_deg"])
+                got.setdefault(key, []).append(row)
+            rows.update(got)
+    os.makedirs(out, exist_ok=True)
+    joined = os.path.join(out, "joined.csv")
+    with open(joined, "w", newline="") as fh:
+        w = csv.DictWriter(fh, fieldnames=header)
+        w.writeheader()
+        for key in sorted(rows):
+            w.writerows(rows[key])
+    replot(joined, out, FigureSettings(mus=mus, collectives_deg=collectives, name="stall-rerun"))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
