@@ -49,8 +49,9 @@ def main(argv=None) -> int:
         pairs = tuple(tuple(b.split(":")) for b in a.branches.split(",") if b)
         if not pairs or any(len(b) != 2 for b in pairs):
             raise InputError(f"--branches: expected analysis:theory pairs, got {a.branches!r}")
+        theories = tuple(dict.fromkeys(t for _, t in pairs))  # drawn curves (B-L only if listed)
         settings = FigureSettings(mus=_floats(a.mus), collectives_deg=_floats(a.collectives),
-                                  branches=pairs, intervals=a.intervals, mesh_check=a.mesh_check,
+                                  branches=pairs, theories=theories, intervals=a.intervals, mesh_check=a.mesh_check,
                                   rotor=a.rotor, name="stall-rerun", verbose=True)
         from casrotor.seed.run import run_figures
         from casrotor.sweep.executors import make_executor
@@ -66,7 +67,7 @@ def _merge(folders, out, mus, collectives) -> int:
     """Join the CSVs of ``folders`` (a later folder's branch replaces an earlier one's) and
     replot/judge them into ``out``."""
     from casrotor.seed.run import replot
-    from casrotor.seed.settings import FigureSettings
+    from casrotor.seed.settings import ALL_THEORIES, FigureSettings
     rows, header = {}, None
     for f in folders:
         with open(os.path.join(f, "seed_figures.csv"), newline="") as fh:
@@ -84,7 +85,8 @@ def _merge(folders, out, mus, collectives) -> int:
         w.writeheader()
         for key in sorted(rows):
             w.writerows(rows[key])
-    replot(joined, out, FigureSettings(mus=mus, collectives_deg=collectives, name="stall-rerun"))
+    replot(joined, out, FigureSettings(mus=mus, collectives_deg=collectives, theories=ALL_THEORIES,
+                                                name="stall-rerun"))
     return 0
 
 
