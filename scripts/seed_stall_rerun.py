@@ -85,9 +85,31 @@ def _merge(folders, out, mus, collectives) -> int:
         w.writeheader()
         for key in sorted(rows):
             w.writerows(rows[key])
+    _lag_table(rows, os.path.join(out, "lag_table.md"))
     replot(joined, out, FigureSettings(mus=mus, collectives_deg=collectives, theories=ALL_THEORIES,
                                                 name="stall-rerun"))
     return 0
+
+
+def _lag_table(rows, path):
+    """Markdown table of the lag-1 damping [1/s] per branch and mu ("gap": unconverged or no
+    lag-1; "(t)": tracking flags that concern lag-1, as the figures' open circles)."""
+    mus = sorted({float(r["mu"]) for rs in rows.values() for r in rs})
+    lines = ["| analysis | theory | theta0 | " + " | ".join(f"mu {m:g}" for m in mus) + " |",
+             "|---|---|---|" + "---|" * len(mus)]
+    for (analysis, aero, theta0), rs in sorted(rows.items()):
+        cells = []
+        for m in mus:
+            lag = [r for r in rs if float(r["mu"]) == m and r["label"] == "lag-1"
+                   and r["converged"] == "True" and r["damping_per_s"]]
+            if not lag:
+                cells.append("gap")
+                continue
+            flag = " (t)" if flags_for(lag[0]["tracking"], "lag-1") else ""
+            cells.append(f"{float(lag[0]['damping_per_s']):+.4f}{flag}")
+        lines.append(f"| {analysis} | {aero} | {float(theta0):g} | " + " | ".join(cells) + " |")
+    with open(path, "w") as fh:
+        fh.write("\n".join(lines) + "\n")
 
 
 if __name__ == "__main__":
