@@ -94,6 +94,7 @@ def _merge(folders, out, mus, collectives) -> int:
 def _lag_table(rows, path):
     """Markdown table of the lag-1 damping [1/s] per branch and mu ("gap": unconverged or no
     lag-1; "(t)": tracking flags that concern lag-1, as the figures' open circles)."""
+    from casrotor.floquet.tracking import flags_for
     mus = sorted({float(r["mu"]) for rs in rows.values() for r in rs})
     lines = ["| analysis | theory | theta0 | " + " | ".join(f"mu {m:g}" for m in mus) + " |",
              "|---|---|---|" + "---|" * len(mus)]
