@@ -42,10 +42,14 @@ def main(argv=None) -> int:
     p.add_argument("--mesh-check", action="store_true")
     p.add_argument("--resume", action="store_true")
     p.add_argument("--merge", default="", help="folders whose seed_figures.csv to join and judge")
+    p.add_argument("--bl-as-dynamic-stall", action="store_true",
+                   help="with --merge: judge the seed statements with Beddoes-Leishman in the place "
+                        "of ONERA (its rows relabelled dynamic-stall, ONERA's dropped)")
     a = p.parse_args(argv)
     try:
         if a.merge:
-            return _merge(a.merge.split(","), a.out, _floats(a.mus), _floats(a.collectives))
+            return _merge(a.merge.split(","), a.out, _floats(a.mus), _floats(a.collectives),
+                          a.bl_as_dynamic_stall)
         pairs = tuple(tuple(b.split(":")) for b in a.branches.split(",") if b)
         if not pairs or any(len(b) != 2 for b in pairs):
             raise InputError(f"--branches: expected analysis:theory pairs, got {a.branches!r}")
@@ -63,9 +67,10 @@ def main(argv=None) -> int:
         return 2
 
 
-def _merge(folders, out, mus, collectives) -> int:
+def _merge(folders, out, mus, collectives, bl_as_ds=False) -> int:
     """Join the CSVs of ``folders`` (a later folder's branch replaces an earlier one's) and
-    replot/judge them into ``out``."""
+    replot/judge them into ``out``. ``bl_as_ds``: the statements (which judge the seed's three
+    theories) see Beddoes-Leishman as the dynamic-stall theory."""
     from casrotor.seed.run import replot
     from casrotor.seed.settings import ALL_THEORIES, FigureSettings
     rows, header = {}, None
@@ -78,6 +83,10 @@ def _merge(folders, out, mus, collectives) -> int:
                 key = (row["analysis"], row["aero"], row["theta0_deg"])
                 got.setdefault(key, []).append(row)
             rows.update(got)
+    if bl_as_ds:
+        rows = {k: v for k, v in rows.items() if k[1] != "dynamic-stall"}
+        for k in [k for k in rows if k[1] == "beddoes-leishman"]:
+            rows[(k[0], "dynamic-stall", k[2])] = [dict(r, aero="dynamic-stall") for r in rows.pop(k)]
     os.makedirs(out, exist_ok=True)
     joined = os.path.join(out, "joined.csv")
     with open(joined, "w", newline="") as fh:
