@@ -34,8 +34,12 @@ SMALL = SpanwiseMesh(5, 1)
 @pytest.mark.parametrize("structure, aero, intervals", [
     ("rigid-flap-lag", "linear", 12),
     ("rigid-flap-lag", "quasisteady", 16),
+    ("flap-lag", "linear", 8),
     ("flap-lag", "quasisteady", 8),
-], ids=["rigid-linear", "rigid-quasisteady", "elastic-quasisteady"])
+    pytest.param("rigid-flap-lag", "dynamic-stall", 8, marks=pytest.mark.slow),
+    pytest.param("flap-lag-torsion", "beddoes-leishman", 8, marks=pytest.mark.slow),
+], ids=["rigid-linear", "rigid-quasisteady", "elastic-linear", "elastic-quasisteady", "rigid-onera",
+        "elastic-beddoes-leishman"])
 def test_condensed_equals_full(structure, aero, intervals):
     blade = BladeSpec(structure, aero, mesh=SMALL)
     full = Collocation(intervals=intervals, degree=4)
@@ -127,3 +131,32 @@ def test_condensed_is_part_of_the_method_identity():
     # solvers are cached by the Collocation object: the two forms must never share one
     assert Collocation(condensed=True) != Collocation(condensed=False)
     assert hash(Collocation(condensed=True)) != hash(Collocation(condensed=False))
+
+
+def test_trim_and_sensitivities_work_on_the_condensed_form():
+    """Issue 16: trim (extra unknowns and constraints) and the exact sensitivities keep working
+    on the condensed form. Moment trim frees theta0, theta1c, theta1s (unknowns z with three
+    averaged constraints); the condensed solve must return the full transcription's controls and
+    damping to the solver tolerance (1e-9, as above). The sensitivities are formed from the
+    rebuilt full unknown vector by CollocationResidual, so they are the same linear solves on
+    orbits that differ by ~1e-11: 1e-7 relative to the derivative (or 1e-9 absolute) leaves a
+    margin of 100x over that difference amplified by the conditioning of the trimmed system."""
+    from casrotor.design.sensitivity import sensitivity_point
+    from casrotor.design.trim import Trim, trim_point
+    full, cond = Collocation(intervals=16, degree=3), Collocation(intervals=16, degree=3, condensed=True)
+    op = OperatingPoint.from_degrees(mu=0.3, theta0_deg=3.0, alpha_s_deg=16.0)
+    trim = Trim.moment(ct=0.005)
+    a = trim_point(ROTOR, op, trim, method=full)
+    b = trim_point(ROTOR, op, trim, method=cond)
+    assert b.orbit.stats["solver"] == "ipopt-condensed"
+    assert abs(b.thrust_coefficient - 0.005) < 1e-10
+    for name in trim.free:
+        assert abs(b.controls[name] - a.controls[name]) < 1e-9
+    assert abs(a.lag_mode.damping_per_s - b.lag_mode.damping_per_s) < 1e-9
+    wrt = ("mu", "ct")       # theta0 is an unknown of the moment trim, ct its target
+    sa = sensitivity_point(ROTOR, op, wrt, method=full, trim=trim)
+    sb = sensitivity_point(ROTOR, op, wrt, method=cond, trim=trim)
+    for name in wrt:
+        da, db = sa.lag_mode.d_damping[name], sb.lag_mode.d_damping[name]
+        assert abs(da - db) <= max(1e-7 * abs(da), 1e-9), (name, da, db)
+        np.testing.assert_allclose(sb.d_unknowns[name], sa.d_unknowns[name], rtol=1e-7, atol=1e-9)
