@@ -3,6 +3,7 @@
     casrotor bench [--quick] [--csv benchmark.csv] [--plot benchmark.png | --no-plot]
                    [--methods collocation,shooting,scipy] [--structures LIST] [--aeros LIST]
                    [--tree PATH] [--scipy-aero linear] [--blas-threads 1] [--timeout 3600]
+                   [--spanwise seed|default]
     python scripts/benchmark.py ...        (the same options)
 
 For every structure and aero theory of the registries (``--quick``: rigid-flap-lag and
@@ -15,7 +16,9 @@ average is printed.
 
 Output: a table on stdout, a CSV (``--csv``) and a figure (``--plot``, default the CSV path with
 ``.png``; casrotor.plots.benchmark). ``--tree PATH``: the workers import casrotor from another
-checkout (this layout or the flat one before it) for before/after tables.
+checkout (this layout or the flat one before it) for before/after tables. The spanwise mesh is
+the seed's five midpoint stations unless ``--spanwise default`` (each theory's default: the
+dynamic-stall models then have 15 stations and 109 / 117 states instead of 39 / 47).
 """
 
 from __future__ import annotations
@@ -52,6 +55,10 @@ def add_options(p: argparse.ArgumentParser) -> None:
                         "may be an old checkout of the flat layout, without casrotor/bench")
     p.add_argument("--intervals", default=None,
                    help="collocation intervals N (default: the theory's, 40 linear / 80 stall)")
+    p.add_argument("--spanwise", default="seed",
+                   help="spanwise quadrature: 'seed' (five midpoint stations on every theory, the same "
+                        "problem in every tree) or 'default' (each theory's default, "
+                        "casrotor.blade.defaults; 5 x 3 stations for the stall theories) (default seed)")
     p.add_argument("--timeout", default="3600", help="per (model, method) subprocess [s] (default 3600)")
     p.add_argument("--blas-threads", default="1", help="OPENBLAS/OMP_NUM_THREADS of the workers, or 'default'")
 
@@ -102,6 +109,13 @@ def _intervals(text):
     return n
 
 
+def _spanwise(text) -> str:
+    """--spanwise: 'seed' or 'default'."""
+    if text not in ("seed", "default"):
+        raise InputError(f"--spanwise must be 'seed' or 'default', got {text!r}")
+    return text
+
+
 def selection(args) -> dict:
     """Checked settings of a run from parsed options; InputError for any bad value."""
     structures = cases.QUICK_STRUCTURES if args.quick else cases.STRUCTURES
@@ -116,7 +130,7 @@ def selection(args) -> dict:
     return {"structures": structures, "aeros": aeros, "methods": _words(args.methods, "--methods", cases.METHODS),
             "scipy_aeros": scipy_aeros, "tree": check_tree(args.tree), "timeout": _timeout(args.timeout),
             "blas_threads": _blas_threads(args.blas_threads), "csv": args.csv, "plot": plot,
-            "intervals": _intervals(args.intervals)}
+            "intervals": _intervals(args.intervals), "spanwise": _spanwise(args.spanwise)}
 
 
 def run_case(spec: dict, timeout: float, blas_threads: str = "1") -> dict:
@@ -143,6 +157,8 @@ def _run_model(sel, structure, aero) -> list:
         spec = {"structure": structure, "aero": aero, "method": m, "tree": sel["tree"]}
         if sel.get("intervals"):
             spec["intervals"] = sel["intervals"]
+        if sel.get("spanwise", "seed") != "seed":
+            spec["spanwise"] = sel["spanwise"]
         r = run_case(spec, sel["timeout"], sel["blas_threads"])
         group.append(r)
         print(f"  {structure} {aero} {m}: " + ("error " + r["error"] if r.get("error") else

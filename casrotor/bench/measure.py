@@ -68,7 +68,7 @@ def worker(spec: dict) -> dict:
     keywords), in this fresh process, with casrotor imported from ``spec["tree"]``."""
     import casrotor
     from casrotor.rotor import load_rotor
-    api = TreeAPI()
+    api = TreeAPI(spec.get("spanwise", "seed"))
     out = {"structure": spec["structure"], "aero": spec["aero"], "method": spec["method"],
            "import_rss_mb": round(peak_rss_mb(), 1), "casrotor_file": casrotor.__file__}
     rotor = load_rotor()

@@ -18,7 +18,8 @@ import importlib
 class TreeAPI:
     """blade_model / periodic_problem / stability_point / methods of the imported casrotor."""
 
-    def __init__(self):
+    def __init__(self, spanwise: str = "seed"):
+        self.spanwise = spanwise
         try:
             from casrotor.blade import point, stability
             from casrotor.blade.spec import BladeSpec
@@ -38,15 +39,19 @@ class TreeAPI:
     def blade_model(self, rotor, structure, aero, **options):
         """The blade model; ``options`` (mesh, n_modes, ...) as BladeSpec fields."""
         if self._spec is None:
+            if self.spanwise != "seed":
+                raise RuntimeError("the flat layout has only the seed spanwise mesh")
             return self._model(rotor, structure, aero, **options)
         return self._model(rotor, self._blade(structure, aero, **options))
 
     def _blade(self, structure, aero, **options):
-        """The BladeSpec of a case. The spanwise mesh is pinned to the seed's five midpoint
-        stations (the flat layout's only default) unless given, so that every tree solves the
-        same problem and timings and damping compare across trees."""
+        """The BladeSpec of a case. With ``spanwise="seed"`` the spanwise mesh is pinned to the
+        seed's five midpoint stations (the flat layout's only default) unless given, so that
+        every tree solves the same problem and timings and damping compare across trees; with
+        ``spanwise="default"`` it is the tree's default for the theory (BladeSpec's own)."""
         from casrotor.blade.model import SpanwiseMesh
-        return self._spec(structure, aero, **({"mesh": SpanwiseMesh(5, 1)} | options))
+        pinned = {"mesh": SpanwiseMesh(5, 1)} if self.spanwise == "seed" else {}
+        return self._spec(structure, aero, **(pinned | options))
 
     def periodic_problem(self, model, op):
         return self._problem(model, op)

@@ -37,6 +37,7 @@ def run(args, capsys):
     (["--timeout", "inf"], "'inf'"),
     (["--blas-threads", "zero"], "'zero'"),
     (["--tree", "/no/such/tree"], "/no/such/tree"),
+    (["--spanwise", "fine"], "'fine'"),
 ])
 def test_bad_options_give_one_line_and_exit_2(args, needle, tmp_path, capsys):
     code, out, err = run(["bench", *args, "--csv", str(tmp_path / "b.csv")], capsys)
@@ -113,3 +114,29 @@ def test_a_failed_case_still_writes_the_csv_and_exits_3(tmp_path, capsys):
     err = capsys.readouterr().err
     assert code == 3 and "1 case(s) failed" in err
     assert "timeout" in out.read_text()
+
+
+def test_spanwise_default_measures_the_theory_default_mesh(tmp_path, capsys):
+    """--spanwise default: the worker solves BladeSpec's own mesh (rigid + quasisteady: 5 x 3,
+    15 stations, no aerodynamic states, so the same n_x) and its damping is the direct point's."""
+    from casrotor.rotor.operating import OperatingPoint
+    from casrotor.periodic.collocation import Collocation
+    from casrotor.rotor import load_rotor
+    from casrotor.blade.spec import BladeSpec
+    from casrotor.blade.stability import stability_point
+    from casrotor.blade.model import SpanwiseMesh
+
+    csv_path = tmp_path / "b.csv"
+    code, _, err = run(["bench", "--structures", "rigid-flap-lag", "--aeros", "quasisteady", "--methods",
+                        "collocation", "--intervals", "12", "--spanwise", "default", "--csv", str(csv_path),
+                        "--no-plot"], capsys)
+    assert code == 0, err
+    with open(csv_path, newline="") as fh:
+        (row,) = list(csv.DictReader(fh))
+    direct = stability_point(load_rotor(), OperatingPoint.from_degrees(**cases.POINT),
+                             BladeSpec("rigid-flap-lag", "quasisteady"), method=Collocation(intervals=12))
+    seed = stability_point(load_rotor(), OperatingPoint.from_degrees(**cases.POINT),
+                           BladeSpec("rigid-flap-lag", "quasisteady", SpanwiseMesh(5, 1)), method=Collocation(intervals=12))
+    # same equations, same solver: equal to the IPOPT tolerance; and the mesh did change the answer
+    assert abs(float(row["lag_damping_per_s"]) - direct.lag_mode.damping_per_s) < 1e-8
+    assert abs(direct.lag_mode.damping_per_s - seed.lag_mode.damping_per_s) > 1e-5
