@@ -52,8 +52,11 @@ def test_condensed_equals_full(structure, aero, intervals):
     np.testing.assert_allclose(b.orbit.stats["collocation_states"], a.orbit.stats["collocation_states"], rtol=0, atol=1e-9)
     np.testing.assert_allclose(b.orbit.z, a.orbit.z, rtol=0, atol=1e-12)
     np.testing.assert_allclose(b.orbit.averages, a.orbit.averages, rtol=0, atol=1e-12)
-    ma = np.sort_complex(np.array([m.multiplier for m in a.floquet.modes]))
-    mb = np.sort_complex(np.array([m.multiplier for m in b.floquet.modes]))
+    # multipliers at round-off (|m| ~ 1e-16: aerodynamic states that decay by more than
+    # 1e-16 per revolution) are noise in either form, real or complex by chance (so they may
+    # pair differently into modes); the physical ones are compared
+    ma = np.sort_complex(np.array([m.multiplier for m in a.floquet.modes if abs(m.multiplier) > 1e-8]))
+    mb = np.sort_complex(np.array([m.multiplier for m in b.floquet.modes if abs(m.multiplier) > 1e-8]))
     np.testing.assert_allclose(mb, ma, rtol=0, atol=1e-9)
     # a continuation step from the previous orbit (the sweep's warm start) agrees as well
     a2 = stability_point(ROTOR, OP2, blade, method=full, guess=a.orbit)
