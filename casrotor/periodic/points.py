@@ -40,11 +40,17 @@ def point_functions(problem: PeriodicProblem, jit: bool = False):
         names = ["x", "t", "z", "p"]
         nominal = ca.Function("colloc_point", [x, t, z, p], [fh], names, ["fh"])
         jacobian = ca.Function("colloc_point_jac", [x, t, z, p], [fh, jac.nz[:]], names, ["fh", "jac_nz"])
-        if jit:
-            from casrotor.periodic.compiled import compile_function
-            nominal, jacobian = compile_function(nominal), compile_function(jacobian)
         return nominal, jacobian, jac.sparsity()
-    return SOLVERS.get(problem.rhs, ("point", problem.outputs, bool(jit)), build)
+
+    def build_compiled():
+        # the compiled pair is generated from the cached SX pair, so the SX pair is built once
+        # per problem: the condensed form reads its instruction counts as well, and building it
+        # a second time was most of a cold condensed-jit point on the elastic blades (the SX
+        # pair stays in memory beside the libraries; docs/performance.md, issue 16)
+        from casrotor.periodic.compiled import compile_function
+        nominal, jacobian, block = point_functions(problem, False)
+        return compile_function(nominal), compile_function(jacobian), block
+    return SOLVERS.get(problem.rhs, ("point", problem.outputs, bool(jit)), build_compiled if jit else build)
 
 
 def parameter_point_function(problem: PeriodicProblem):
