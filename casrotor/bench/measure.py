@@ -6,8 +6,10 @@
   step   the neighbouring point mu + 0.01, warm-started from the cold orbit (a sweep step).
 
 ``collocation-condensed`` is Collocation(condensed=True) (IPOPT on the node states,
-casrotor.periodic.condensed_solve), ``collocation-condensed-jit`` the same with jit=True; ``collocation`` is the full transcription unless the tree's
-default says otherwise (it is passed no ``condensed``). ``collocation-jit`` compiles the point functions first (``jit=True``, passed explicitly) and
+casrotor.periodic.condensed_solve), ``collocation-condensed-jit`` the same with jit=True; ``collocation`` and
+``collocation-jit`` are the full transcription (``condensed=False`` passed explicitly where the tree's
+Collocation has the field: since issue 16 its default chooses per problem, see
+Collocation.uses_condensed). ``collocation-jit`` compiles the point functions first (``jit=True``, passed explicitly) and
 times that compile (or the load of the cached library) on its own as ``compile_s``; "cold" is
 then the first solve after it, as for a model built earlier. ``shooting-jit`` is Shooting(jit=True)
 (compiled CVODES right-hand sides), its compile timed the same way (``Shooting.prepare``). Shooting on the dynamic-stall
@@ -33,7 +35,7 @@ def _method(api, spec, rotor, op, out):
         intervals = spec.get("intervals") or api.default_intervals(spec["aero"])
         jit = spec["method"].endswith("-jit")
         condensed = "condensed" in spec["method"]
-        method = api.collocation(intervals=intervals, jit=jit, **({"condensed": True} if condensed else {}))
+        method = api.collocation(intervals=intervals, jit=jit, condensed=condensed)
         if jit:
             problem = api.periodic_problem(api.blade_model(rotor, spec["structure"], spec["aero"]), op)
             _, out["compile_s"], _ = timed(lambda: api.point_functions(method, problem))

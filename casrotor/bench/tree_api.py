@@ -61,17 +61,17 @@ class TreeAPI:
             return self._point(rotor, op, structure, aero, method=method, guess=guess)
         return self._point(rotor, op, self._blade(structure, aero), method=method, guess=guess)
 
-    def collocation(self, jit: bool = False, **settings):
-        """Collocation(**settings) with ``jit`` passed explicitly wherever the tree's Collocation
-        has the field (trees of this layout default it to False; older ones read CASROTOR_JIT,
-        which the harness removes from the worker's environment; the oldest have no jit)."""
+    def collocation(self, jit: bool = False, condensed: bool = False, **settings):
+        """Collocation(**settings) with ``jit`` and ``condensed`` passed explicitly wherever the
+        tree's Collocation has the field (trees of this layout default jit to False and choose
+        the condensed form per problem by default; older ones read CASROTOR_JIT, which the
+        harness removes from the worker's environment; the oldest have neither)."""
         fields = {f.name for f in dataclasses.fields(self._collocation)}
-        if "jit" in fields:
-            settings["jit"] = jit
-        elif jit:
-            raise RuntimeError("this tree's Collocation has no jit option")
-        if "condensed" in settings and "condensed" not in fields:
-            raise RuntimeError("this tree's Collocation has no condensed option")
+        for name, value in (("jit", jit), ("condensed", condensed)):
+            if name in fields:
+                settings[name] = value
+            elif value:
+                raise RuntimeError(f"this tree's Collocation has no {name} option")
         return self._collocation(**settings)
 
     @staticmethod

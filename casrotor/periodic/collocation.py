@@ -59,6 +59,15 @@ class CollocationEquations(NamedTuple):
     graph: tuple
 
 
+# The default choice of the condensed form (Collocation.uses_condensed): point-Jacobian SX
+# instructions per n_x^2 at or below which the condensed form is used with compiled point
+# functions. Measured (casrotor bench, jit, seed mesh, docs/performance.md): condensed faster per
+# sweep step at 11 (rigid + ONERA, 39 states) and 101 (modified flap-lag-torsion + ONERA, 47),
+# slower at 547 (rigid, linear, 4) and 1364 (modified flap-lag-torsion, linear, 12); 300 lies
+# between (the default 5 x 3 stall meshes give 5 and 41).
+CONDENSED_MAX_COST = 300.0
+
+
 @dataclass(frozen=True)
 class Collocation:
     """Periodic collocation: `intervals` N, polynomial `degree` d, `scheme` legendre|radau;
@@ -67,7 +76,9 @@ class Collocation:
     compiled; needs a C compiler, compiles once per model and caches the library on disk;
     same arithmetic, 4-10x faster evaluation). Off unless the caller asks (the command line
     reads CASROTOR_JIT; the library reads no environment). `condensed`: IPOPT on the node
-    states with the interval states eliminated (module docstring)."""
+    states with the interval states eliminated (module docstring); True or False forces the
+    form, None (the default) chooses it per problem where it was measured faster
+    (``uses_condensed``)."""
 
     intervals: int = 40
     degree: int = 4
@@ -77,7 +88,7 @@ class Collocation:
     ipopt: dict = field(default_factory=dict)
     name: str = "collocation"
     jit: bool = False
-    condensed: bool = False
+    condensed: bool | None = None
 
     def __post_init__(self):
         if self.intervals < 2:
@@ -264,11 +275,28 @@ class Collocation:
                 and orbit.period == problem.period and xc is not None
                 and np.shape(xc) == (self.intervals * self.degree, problem.n_x))
 
+    def uses_condensed(self, problem: PeriodicProblem) -> bool:
+        """Whether ``solve`` uses the condensed form: ``condensed`` when given; by default (None)
+        where it was measured faster (docs/performance.md, "Which form by default"): with
+        compiled point functions (``jit``) and a point Jacobian cheap against the KKT system
+        of the full transcription, i.e. at most CONDENSED_MAX_COST SX instructions of the point
+        Jacobian per n_x^2. The condensed form saves the factorisation of the full KKT matrix
+        (growing as n_x^2.2-2.4, docs/performance_scaling.md) and pays about one more
+        point-Jacobian evaluation per solve (growing with the instructions); the count is the
+        SX Function's, so the choice never depends on the machine or its load."""
+        if self.condensed is not None:
+            return bool(self.condensed)
+        if not self.jit:
+            return False
+        _, jacobian, _ = point_functions(problem, False)   # cached; the compiled pair is built from it
+        return jacobian.n_instructions() <= CONDENSED_MAX_COST * problem.n_x ** 2
+
     def solve(self, problem: PeriodicProblem, guess=None, *, raise_on_failure: bool = True) -> PeriodicOrbit:
-        """The periodic orbit from ``guess`` (see ``initial_guess``). ``condensed``: IPOPT on the
-        node states with the interval states eliminated (casrotor.periodic.condensed_solve),
-        the same equations and tolerance; else on the full transcription w."""
-        if self.condensed:
+        """The periodic orbit from ``guess`` (see ``initial_guess``). Condensed form
+        (``uses_condensed``): IPOPT on the node states with the interval states eliminated
+        (casrotor.periodic.condensed_solve), the same equations and tolerance; else on the full
+        transcription w."""
+        if self.uses_condensed(problem):
             from casrotor.periodic.condensed_solve import solve_condensed
             return solve_condensed(self, problem, guess, raise_on_failure)
         solver, _, _ = self.solver(problem)

@@ -163,3 +163,24 @@ def test_trim_and_sensitivities_work_on_the_condensed_form():
         da, db = sa.lag_mode.d_damping[name], sb.lag_mode.d_damping[name]
         assert abs(da - db) <= max(1e-7 * abs(da), 1e-9), (name, da, db)
         np.testing.assert_allclose(sb.d_unknowns[name], sa.d_unknowns[name], rtol=1e-7, atol=1e-9)
+
+
+def test_default_form_is_chosen_per_problem():
+    """Collocation(condensed=None), the default, uses the condensed form only with compiled
+    point functions and a point Jacobian cheap against n_x^2 (CONDENSED_MAX_COST): the rigid
+    blade with ONERA states (39 states, 11 instructions per n_x^2) yes, the linear rigid blade
+    (547 per n_x^2) no; without jit never; an explicit True/False always wins. No compile is
+    needed to decide (the SX pair's count)."""
+    from casrotor.periodic.collocation import CONDENSED_MAX_COST
+    linear = periodic_problem(blade_model(ROTOR, BladeSpec("rigid-flap-lag", "linear", mesh=SMALL)), OP)
+    stall = periodic_problem(blade_model(ROTOR, BladeSpec("rigid-flap-lag", "dynamic-stall", mesh=SMALL)), OP)
+    assert Collocation().condensed is None
+    assert Collocation(jit=True).uses_condensed(stall) and not Collocation(jit=True).uses_condensed(linear)
+    assert not Collocation().uses_condensed(stall) and not Collocation().uses_condensed(linear)
+    assert Collocation(condensed=True).uses_condensed(linear)
+    assert not Collocation(jit=True, condensed=False).uses_condensed(stall)
+    # the measured bracket the threshold sits in (docs/performance.md)
+    from casrotor.periodic.points import point_functions
+    ratio = {name: point_functions(p, False)[1].n_instructions() / p.n_x ** 2
+             for name, p in (("linear", linear), ("stall", stall))}
+    assert ratio["stall"] < CONDENSED_MAX_COST < ratio["linear"]
