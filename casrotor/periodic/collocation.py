@@ -21,8 +21,10 @@ unknown and equation sits: casrotor.periodic.layout; the per-point Functions:
 casrotor.periodic.points; the Jacobian's constant map: casrotor.periodic.jacobian_pattern;
 built Functions and solvers: casrotor.periodic.cache.SOLVERS. ``condensed=True`` solves the
 same equations with IPOPT on the node states only (casrotor.periodic.condensed_solve) and
-returns the same unknowns w; measured not faster without compiled point functions
-(docs/performance.md), so the full transcription is the default.
+returns the same unknowns w. It was measured faster per sweep step only with compiled point
+functions on models whose point Jacobian is cheap against n_x^2 (the dynamic-stall models), so
+the default ``condensed=None`` chooses it there and the full transcription elsewhere
+(``Collocation.uses_condensed``, docs/performance.md "Which form by default").
 """
 
 from __future__ import annotations
