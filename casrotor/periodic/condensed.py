@@ -93,8 +93,10 @@ class Linearisation:
     blocks)."""
 
     def __init__(self, X, J, A):
+        """A: the interval matrices, an iterable of (d n_x, d n_x) arrays that are factored in
+        place (each is fresh: CondensedSystem.interval_matrices)."""
         self.X, self.J = X, J
-        self.lu = [scipy.linalg.lu_factor(a, check_finite=False) for a in A]
+        self.lu = [scipy.linalg.lu_factor(a, overwrite_a=True, check_finite=False) for a in A]
 
     def solve(self, rhs) -> np.ndarray:
         """A_k^-1 rhs_k for rhs (N, d n_x) or (N, d n_x, m)."""
@@ -155,8 +157,20 @@ class CondensedSystem:
         J = np.zeros((M,) + self.block_shape)
         J[:, self.brow, self.bcol] = np.asarray(nz).T
         J = J.reshape((self.N, self.d) + self.block_shape)
-        A = self.coll[None] - self.h * _block_diagonal(J[:, :, :nx, :nx])
-        return Linearisation(X, J, A)
+        return Linearisation(X, J, self.interval_matrices(J))
+
+    def interval_matrices(self, J):
+        """The interval matrices A_k = C^T (x) I - h diag(J_k1 .. J_kd) (d n_x, d n_x), one
+        fresh array per interval, made as they are factored: the LU factors are then the only
+        N-fold copy (the whole stack at once and its temporaries were 4 N (d n_x)^2 doubles, ~490
+        MB at 109 states). Same arithmetic as the stacked form: off the diagonal blocks A is C^T (x) I,
+        on them C^T (x) I - h J."""
+        nx = self.nx
+        for k in range(self.N):
+            A = self.coll.copy()
+            for r in range(self.d):
+                A[r * nx:(r + 1) * nx, r * nx:(r + 1) * nx] -= self.h * J[k, r, :nx, :nx]
+            yield A
 
     def residual(self, x, X, F):
         """R (N, d, n_x): the collocation residuals of intervals with start states x (N, n_x)."""
@@ -257,11 +271,3 @@ class CondensedSystem:
                       np.asarray(ca_) / self.problem.period]
         return blocks
 
-
-def _block_diagonal(J):
-    """(N, d, n, n) point blocks -> (N, d n, d n) block-diagonal matrices."""
-    N, d, n, _ = J.shape
-    out = np.zeros((N, d * n, d * n))
-    for r in range(d):
-        out[:, r * n:(r + 1) * n, r * n:(r + 1) * n] = J[:, r]
-    return out
