@@ -110,6 +110,10 @@ class CondensedEvaluator:
         self.inner_iterations += sol.iterations
         self.linearisations += sol.linearisations
         self.key, self.last = key, sol
+        # once a solution exists the start's kept factors are never read again (the branch
+        # above that takes them needs last is None): free them now, not at the next start
+        # (N (d n_x)^2 doubles: 122 MB at 109 states)
+        self.keep = None
         return sol
 
     def equations(self, v, p) -> np.ndarray:
