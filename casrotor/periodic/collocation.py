@@ -62,12 +62,22 @@ class CollocationEquations(NamedTuple):
 
 
 # The default choice of the condensed form (Collocation.uses_condensed): point-Jacobian SX
-# instructions per n_x^2 at or below which the condensed form is used with compiled point
-# functions. Measured (casrotor bench, jit, seed mesh, docs/performance.md): condensed faster per
-# sweep step at 11 (rigid + ONERA, 39 states) and 101 (modified flap-lag-torsion + ONERA, 47),
-# slower at 547 (rigid, linear, 4) and 1364 (modified flap-lag-torsion, linear, 12); 300 lies
-# between (the default 5 x 3 stall meshes give 5 and 41).
-CONDENSED_MAX_COST = 300.0
+# instructions per n_x^3 at or below which the condensed form is used, with compiled point
+# functions ("jit") and with CasADi's VM ("vm"). The condensed form avoids IPOPT's sparse
+# factorisation of the full KKT matrix, whose interval blocks are dense (cubic in n_x in the
+# limit, docs/performance_scaling.md), and pays about one more point-Jacobian evaluation per
+# solve (proportional to its instructions; 3.6-9.5x cheaper compiled). Measured per sweep step
+# (casrotor bench, docs/performance.md "Which form by default"), instructions / n_x^3:
+#   jit: condensed faster at 0.048 (rigid + ONERA, 5 x 3 mesh, 109 states), 0.29 (rigid + ONERA,
+#        seed mesh, 39) and 2.1 (modified flap-lag-torsion + ONERA, seed mesh, 47); slower at 114
+#        (modified flap-lag-torsion, linear, 12) and 137 (rigid, linear, 4);
+#   vm:  faster at 0.048 (1.6x); equal at 0.35 (modified flap-lag-torsion + ONERA, 5 x 3, 117);
+#        slower at 0.29, 2.1, 114, 137.
+# The thresholds lie inside those brackets. Outside the measured state counts (faster at 39 to
+# 109, slower at 4 and 12; nothing measured above 117, where the condensed form's dense interval
+# factors, N (d n_x)^2 doubles, and the rotor-level problems begin) the full transcription stays.
+CONDENSED_MAX_COST = {"jit": 10.0, "vm": 0.1}
+CONDENSED_STATES = (30, 120)
 
 
 @dataclass(frozen=True)
@@ -279,19 +289,20 @@ class Collocation:
 
     def uses_condensed(self, problem: PeriodicProblem) -> bool:
         """Whether ``solve`` uses the condensed form: ``condensed`` when given; by default (None)
-        where it was measured faster (docs/performance.md, "Which form by default"): with
-        compiled point functions (``jit``) and a point Jacobian cheap against the KKT system
-        of the full transcription, i.e. at most CONDENSED_MAX_COST SX instructions of the point
-        Jacobian per n_x^2. The condensed form saves the factorisation of the full KKT matrix
-        (growing as n_x^2.2-2.4, docs/performance_scaling.md) and pays about one more
-        point-Jacobian evaluation per solve (growing with the instructions); the count is the
-        SX Function's, so the choice never depends on the machine or its load."""
+        where it was measured faster (docs/performance.md, "Which form by default"): when the
+        point Jacobian is cheap against the KKT system of the full transcription, i.e. has at
+        most CONDENSED_MAX_COST["jit"] (compiled) or ["vm"] SX instructions per n_x^3, for
+        n_x within CONDENSED_STATES (the measured range). In
+        practice the dynamic-stall models with ``jit``, and without it only the largest state
+        counts with a cheap right-hand side (the rigid blade with the default stall mesh). The
+        count is the SX Function's, so the choice never depends on the machine or its load."""
         if self.condensed is not None:
             return bool(self.condensed)
-        if not self.jit:
+        if not CONDENSED_STATES[0] <= problem.n_x <= CONDENSED_STATES[1]:
             return False
         _, jacobian, _ = point_functions(problem, False)   # cached; the compiled pair is built from it
-        return jacobian.n_instructions() <= CONDENSED_MAX_COST * problem.n_x ** 2
+        limit = CONDENSED_MAX_COST["jit" if self.jit else "vm"]
+        return jacobian.n_instructions() <= limit * problem.n_x ** 3
 
     def solve(self, problem: PeriodicProblem, guess=None, *, raise_on_failure: bool = True) -> PeriodicOrbit:
         """The periodic orbit from ``guess`` (see ``initial_guess``). Condensed form

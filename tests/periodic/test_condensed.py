@@ -166,12 +166,13 @@ def test_trim_and_sensitivities_work_on_the_condensed_form():
 
 
 def test_default_form_is_chosen_per_problem():
-    """Collocation(condensed=None), the default, uses the condensed form only with compiled
-    point functions and a point Jacobian cheap against n_x^2 (CONDENSED_MAX_COST): the rigid
-    blade with ONERA states (39 states, 11 instructions per n_x^2) yes, the linear rigid blade
-    (547 per n_x^2) no; without jit never; an explicit True/False always wins. No compile is
-    needed to decide (the SX pair's count)."""
+    """Collocation(condensed=None), the default, uses the condensed form where the point
+    Jacobian is cheap against n_x^3 (CONDENSED_MAX_COST, thresholds inside the measured
+    brackets): with jit the rigid blade with ONERA states (39 states, 0.29 instructions per
+    n_x^3) yes, the linear rigid blade (137) no; without jit neither (0.29 > 0.1); an explicit
+    True/False always wins. No compile is needed to decide (the SX pair's count)."""
     from casrotor.periodic.collocation import CONDENSED_MAX_COST
+    from casrotor.periodic.points import point_functions
     linear = periodic_problem(blade_model(ROTOR, BladeSpec("rigid-flap-lag", "linear", mesh=SMALL)), OP)
     stall = periodic_problem(blade_model(ROTOR, BladeSpec("rigid-flap-lag", "dynamic-stall", mesh=SMALL)), OP)
     assert Collocation().condensed is None
@@ -179,8 +180,17 @@ def test_default_form_is_chosen_per_problem():
     assert not Collocation().uses_condensed(stall) and not Collocation().uses_condensed(linear)
     assert Collocation(condensed=True).uses_condensed(linear)
     assert not Collocation(jit=True, condensed=False).uses_condensed(stall)
-    # the measured bracket the threshold sits in (docs/performance.md)
-    from casrotor.periodic.points import point_functions
-    ratio = {name: point_functions(p, False)[1].n_instructions() / p.n_x ** 2
-             for name, p in (("linear", linear), ("stall", stall))}
-    assert ratio["stall"] < CONDENSED_MAX_COST < ratio["linear"]
+    # the measured brackets the thresholds sit in (docs/performance.md)
+    cost = {name: point_functions(p, False)[1].n_instructions() / p.n_x ** 3
+            for name, p in (("linear", linear), ("stall", stall))}
+    assert cost["stall"] < CONDENSED_MAX_COST["jit"] < cost["linear"]
+    assert CONDENSED_MAX_COST["vm"] < cost["stall"]
+    # outside the measured state counts the full transcription stays, however cheap the rhs:
+    # a 2-state oscillator with jit
+    import casadi as ca
+    from casrotor.periodic.problem import PeriodicProblem
+    x, t, z, p = ca.SX.sym("x", 2), ca.SX.sym("t"), ca.SX.sym("z", 0), ca.SX.sym("p", 0)
+    osc = PeriodicProblem(rhs=ca.Function("osc", [x, t, z, p], [ca.vertcat(x[1], -x[0] - 0.1 * x[1] + ca.cos(t))]),
+                          period=2 * np.pi, p=np.zeros(0))
+    assert point_functions(osc, False)[1].n_instructions() / 8 < CONDENSED_MAX_COST["jit"]
+    assert not Collocation(jit=True).uses_condensed(osc)
