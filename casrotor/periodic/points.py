@@ -28,6 +28,14 @@ def _point_expression(problem: PeriodicProblem):
     return x, t, z, p, ca.cse(fh)
 
 
+# Largest point-Jacobian graph (SX nodes) that is cse'd a second time after differentiating
+# (point_functions). Measured before/after the second cse (peak RSS of the construction, CPU s):
+# modified flap-lag-torsion + ONERA 47 / 117 states: 243k -> 222k / 656k -> 560k instructions
+# for +2.7 / +6.9 s and +80 / +200 MB; flap-lag-torsion, linear, 4 modes: 806k -> 767k for +9 s
+# and +300 MB; the 6- and 7-mode blades (more than 2.6M) reached 1.3 and 2.2 GB.
+SECOND_CSE_MAX = 1_000_000
+
+
 def point_functions(problem: PeriodicProblem, jit: bool = False):
     """``nominal`` (x, t, z, p) -> fh, ``jacobian`` -> (fh, nonzeros of d fh / d(x, z)) and the
     sparsity of that block. ``jit``: both compiled to C (casrotor.periodic.compiled)."""
@@ -35,8 +43,13 @@ def point_functions(problem: PeriodicProblem, jit: bool = False):
         x, t, z, p, fh = _point_expression(problem)
         # cse again after differentiating: forward AD repeats subexpressions across its
         # directions (largest model: 243k -> 222k instructions, point-Jacobian evaluation
-        # ~25 % cheaper, bit-identical values; docs/performance.md, issue 16)
-        jac = ca.cse(ca.jacobian(fh, ca.vertcat(x, z)))
+        # ~25 % cheaper, bit-identical values; docs/performance.md, issue 16) -- but only up to
+        # SECOND_CSE_MAX instructions: the cse's own time and memory grow faster than the graph
+        # (flap-lag-torsion with 4 modes per motion: 806k -> 767k instructions for +9 s and
+        # +300 MB of construction; 6 and 7 modes peaked at 1.3 and 2.2 GB)
+        jac = ca.jacobian(fh, ca.vertcat(x, z))
+        if ca.n_nodes(jac) <= SECOND_CSE_MAX:
+            jac = ca.cse(jac)
         names = ["x", "t", "z", "p"]
         nominal = ca.Function("colloc_point", [x, t, z, p], [fh], names, ["fh"])
         jacobian = ca.Function("colloc_point_jac", [x, t, z, p], [fh, jac.nz[:]], names, ["fh", "jac_nz"])
