@@ -21,8 +21,10 @@ unknown and equation sits: casrotor.periodic.layout; the per-point Functions:
 casrotor.periodic.points; the Jacobian's constant map: casrotor.periodic.jacobian_pattern;
 built Functions and solvers: casrotor.periodic.cache.SOLVERS. ``condensed=True`` solves the
 same equations with IPOPT on the node states only (casrotor.periodic.condensed_solve) and
-returns the same unknowns w; measured not faster without compiled point functions
-(docs/performance.md), so the full transcription is the default.
+returns the same unknowns w. It was measured faster per sweep step only with compiled point
+functions on models whose point Jacobian is cheap against n_x^2 (the dynamic-stall models), so
+the default ``condensed=None`` chooses it there and the full transcription elsewhere
+(``Collocation.uses_condensed``, docs/performance.md "Which form by default").
 """
 
 from __future__ import annotations
@@ -59,6 +61,25 @@ class CollocationEquations(NamedTuple):
     graph: tuple
 
 
+# The default choice of the condensed form (Collocation.uses_condensed): point-Jacobian SX
+# instructions per n_x^3 at or below which the condensed form is used, with compiled point
+# functions ("jit") and with CasADi's VM ("vm"). The condensed form avoids IPOPT's sparse
+# factorisation of the full KKT matrix, whose interval blocks are dense (cubic in n_x in the
+# limit, docs/performance_scaling.md), and pays about one more point-Jacobian evaluation per
+# solve (proportional to its instructions; 3.6-9.5x cheaper compiled). Measured per sweep step
+# (casrotor bench, docs/performance.md "Which form by default"), instructions / n_x^3:
+#   jit: condensed faster at 0.048 (rigid + ONERA, 5 x 3 mesh, 109 states), 0.29 (rigid + ONERA,
+#        seed mesh, 39) and 2.1 (modified flap-lag-torsion + ONERA, seed mesh, 47); slower at 114
+#        (modified flap-lag-torsion, linear, 12) and 137 (rigid, linear, 4);
+#   vm:  faster at 0.048 (1.6x); equal at 0.35 (modified flap-lag-torsion + ONERA, 5 x 3, 117);
+#        slower at 0.29, 2.1, 114, 137.
+# The thresholds lie inside those brackets. Outside the measured state counts (faster at 39 to
+# 109, slower at 4 and 12; nothing measured above 117, where the condensed form's dense interval
+# factors, N (d n_x)^2 doubles, and the rotor-level problems begin) the full transcription stays.
+CONDENSED_MAX_COST = {"jit": 10.0, "vm": 0.1}
+CONDENSED_STATES = (30, 120)
+
+
 @dataclass(frozen=True)
 class Collocation:
     """Periodic collocation: `intervals` N, polynomial `degree` d, `scheme` legendre|radau;
@@ -67,7 +88,9 @@ class Collocation:
     compiled; needs a C compiler, compiles once per model and caches the library on disk;
     same arithmetic, 4-10x faster evaluation). Off unless the caller asks (the command line
     reads CASROTOR_JIT; the library reads no environment). `condensed`: IPOPT on the node
-    states with the interval states eliminated (module docstring)."""
+    states with the interval states eliminated (module docstring); True or False forces the
+    form, None (the default) chooses it per problem where it was measured faster
+    (``uses_condensed``)."""
 
     intervals: int = 40
     degree: int = 4
@@ -77,7 +100,7 @@ class Collocation:
     ipopt: dict = field(default_factory=dict)
     name: str = "collocation"
     jit: bool = False
-    condensed: bool = False
+    condensed: bool | None = None
 
     def __post_init__(self):
         if self.intervals < 2:
@@ -264,11 +287,29 @@ class Collocation:
                 and orbit.period == problem.period and xc is not None
                 and np.shape(xc) == (self.intervals * self.degree, problem.n_x))
 
+    def uses_condensed(self, problem: PeriodicProblem) -> bool:
+        """Whether ``solve`` uses the condensed form: ``condensed`` when given; by default (None)
+        where it was measured faster (docs/performance.md, "Which form by default"): when the
+        point Jacobian is cheap against the KKT system of the full transcription, i.e. has at
+        most CONDENSED_MAX_COST["jit"] (compiled) or ["vm"] SX instructions per n_x^3, for
+        n_x within CONDENSED_STATES (the measured range). In
+        practice the dynamic-stall models with ``jit``, and without it only the largest state
+        counts with a cheap right-hand side (the rigid blade with the default stall mesh). The
+        count is the SX Function's, so the choice never depends on the machine or its load."""
+        if self.condensed is not None:
+            return bool(self.condensed)
+        if not CONDENSED_STATES[0] <= problem.n_x <= CONDENSED_STATES[1]:
+            return False
+        _, jacobian, _ = point_functions(problem, False)   # cached; the compiled pair is built from it
+        limit = CONDENSED_MAX_COST["jit" if self.jit else "vm"]
+        return jacobian.n_instructions() <= limit * problem.n_x ** 3
+
     def solve(self, problem: PeriodicProblem, guess=None, *, raise_on_failure: bool = True) -> PeriodicOrbit:
-        """The periodic orbit from ``guess`` (see ``initial_guess``). ``condensed``: IPOPT on the
-        node states with the interval states eliminated (casrotor.periodic.condensed_solve),
-        the same equations and tolerance; else on the full transcription w."""
-        if self.condensed:
+        """The periodic orbit from ``guess`` (see ``initial_guess``). Condensed form
+        (``uses_condensed``): IPOPT on the node states with the interval states eliminated
+        (casrotor.periodic.condensed_solve), the same equations and tolerance; else on the full
+        transcription w."""
+        if self.uses_condensed(problem):
             from casrotor.periodic.condensed_solve import solve_condensed
             return solve_condensed(self, problem, guess, raise_on_failure)
         solver, _, _ = self.solver(problem)
