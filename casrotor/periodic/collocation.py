@@ -73,10 +73,17 @@ class CollocationEquations(NamedTuple):
 #        (modified flap-lag-torsion, linear, 12) and 137 (rigid, linear, 4);
 #   vm:  faster at 0.048 (1.6x); equal at 0.35 (modified flap-lag-torsion + ONERA, 5 x 3, 117);
 #        slower at 0.29, 2.1, 114, 137.
-# The thresholds lie inside those brackets. Outside the measured state counts (faster at 39 to
+# The jit threshold lies inside its bracket. Without jit the condensed form is not the default
+# at any cost: its 1.6x per warm step at 109 states does not survive a cold or failing solve,
+# where the inner interval solves meet NaN (CasADi prints a warning per NaN evaluation, several
+# lines each) and IPOPT backtracks on them: rigid + ONERA, 5 x 3, cold, mu 0.4, theta0 10 deg
+# (a point that does not converge) ended by the CPU budget after 6 iterations, 132 s CPU, against
+# 40 s CPU for the full transcription to stop at its 15-iteration limit; a good cold point (mu
+# 0.3, theta0 3) 21.1 against 23.3 s CPU (python scripts/condensed_cold_check.py).
+# With jit the failing-point cost was not measured. Outside the measured state counts (faster at 39 to
 # 109, slower at 4 and 12; nothing measured above 117, where the condensed form's dense interval
 # factors, N (d n_x)^2 doubles, and the rotor-level problems begin) the full transcription stays.
-CONDENSED_MAX_COST = {"jit": 10.0, "vm": 0.1}
+CONDENSED_MAX_COST = {"jit": 10.0, "vm": None}    # None: never by default (see above)
 CONDENSED_STATES = (30, 120)
 
 
@@ -291,17 +298,19 @@ class Collocation:
         """Whether ``solve`` uses the condensed form: ``condensed`` when given; by default (None)
         where it was measured faster (docs/performance.md, "Which form by default"): when the
         point Jacobian is cheap against the KKT system of the full transcription, i.e. has at
-        most CONDENSED_MAX_COST["jit"] (compiled) or ["vm"] SX instructions per n_x^3, for
-        n_x within CONDENSED_STATES (the measured range). In
-        practice the dynamic-stall models with ``jit``, and without it only the largest state
-        counts with a cheap right-hand side (the rigid blade with the default stall mesh). The
+        most CONDENSED_MAX_COST["jit"] SX instructions per n_x^3 with compiled point functions,
+        for n_x within CONDENSED_STATES (the measured range); never without ``jit`` (a cold or
+        failing solve costs more, see CONDENSED_MAX_COST). In practice the dynamic-stall models
+        with ``jit``. The
         count is the SX Function's, so the choice never depends on the machine or its load."""
         if self.condensed is not None:
             return bool(self.condensed)
         if not CONDENSED_STATES[0] <= problem.n_x <= CONDENSED_STATES[1]:
             return False
-        _, jacobian, _ = point_functions(problem, False)   # cached; the compiled pair is built from it
         limit = CONDENSED_MAX_COST["jit" if self.jit else "vm"]
+        if limit is None:
+            return False
+        _, jacobian, _ = point_functions(problem, False)   # cached; the compiled pair is built from it
         return jacobian.n_instructions() <= limit * problem.n_x ** 3
 
     def solve(self, problem: PeriodicProblem, guess=None, *, raise_on_failure: bool = True) -> PeriodicOrbit:

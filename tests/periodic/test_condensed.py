@@ -169,7 +169,7 @@ def test_default_form_is_chosen_per_problem():
     """Collocation(condensed=None), the default, uses the condensed form where the point
     Jacobian is cheap against n_x^3 (CONDENSED_MAX_COST, thresholds inside the measured
     brackets): with jit the rigid blade with ONERA states (39 states, 0.29 instructions per
-    n_x^3) yes, the linear rigid blade (137) no; without jit neither (0.29 > 0.1); an explicit
+    n_x^3) yes, the linear rigid blade (137) no; without jit neither (never by default); an explicit
     True/False always wins. No compile is needed to decide (the SX pair's count)."""
     from casrotor.periodic.collocation import CONDENSED_MAX_COST
     from casrotor.periodic.points import point_functions
@@ -184,7 +184,7 @@ def test_default_form_is_chosen_per_problem():
     cost = {name: point_functions(p, False)[1].n_instructions() / p.n_x ** 3
             for name, p in (("linear", linear), ("stall", stall))}
     assert cost["stall"] < CONDENSED_MAX_COST["jit"] < cost["linear"]
-    assert CONDENSED_MAX_COST["vm"] < cost["stall"]
+    assert CONDENSED_MAX_COST["vm"] is None     # never without jit (failing cold solves cost 3x)
     # outside the measured state counts the full transcription stays, however cheap the rhs:
     # a 2-state oscillator with jit
     import casadi as ca
