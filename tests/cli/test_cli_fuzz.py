@@ -164,6 +164,7 @@ def value_strategy(action):
 STRING_BAD = {
     ("sensitivity", "--wrt"): st.one_of(st.just(""), st.just(","), st.sampled_from(["G", "mu,zeta", "theta_0"])),
     ("boundary", "--param"): st.sampled_from(["zeta", "", "Theta0", "G", "mu,theta0"]),
+    ("bench", "--spanwise"): st.sampled_from(["fine", "", "Seed", "5x3", "seed,default"]),
     ("boundary", "--over"): st.sampled_from(["zeta", "theta0", "G"]),
     ("boundary", "--values"): st.sampled_from(["0.1", "abc", "0:1:0", "1:1.2:0.1"]),
     ("boundary", "--bisect"): st.sampled_from(["1", "a,b", "30,40", "1,2,3", "-25,1", "", "nan,1", "2,2"]),
