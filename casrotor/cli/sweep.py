@@ -84,14 +84,7 @@ def run(args) -> int:
         return _run_rotor_level(args, rotor, mus, blade, store)
     total = len(mus) * len(args.theta0)
     with tqdm(total=total, disable=args.no_progress, desc="sweep", unit="pt") as bar:
-        for theta0 in args.theta0:
-            key = f"theta0={theta0:g}"
-            done = store.finished(key)
-            remaining = [m for m in mus if m not in done]
-            bar.update(len(mus) - len(remaining))
-            if not remaining:
-                continue
-            guess, last = store.warm_start(key)
+        for key, theta0, remaining, guess, last in _pending_branches(args, store, mus, bar):
             base = options.operating_point(args, remaining[0], theta0)
 
             def save(pt, key=key, base=base):
@@ -105,6 +98,19 @@ def run(args) -> int:
     return _report(args, store.rows)
 
 
+def _pending_branches(args, store, mus, bar):
+    """Per collective of ``args.theta0`` with points still to solve (--resume skips the finished
+    ones, counted on ``bar``): (key, theta0, remaining mu values, warm-start orbit, its mu)."""
+    for theta0 in args.theta0:
+        key = f"theta0={theta0:g}"
+        done = store.finished(key)
+        remaining = [m for m in mus if m not in done]
+        bar.update(len(mus) - len(remaining))
+        if remaining:
+            guess, last = store.warm_start(key)
+            yield key, theta0, remaining, guess, last
+
+
 def _run_rotor_level(args, rotor, mus, blade, store) -> int:
     """The rotor-level sweep: per collective, a branch of casrotor.sweep.rotor_branch, each
     point saved with its rows and the inflow orbit; one line of lag-1 damping per collective
@@ -114,14 +120,8 @@ def _run_rotor_level(args, rotor, mus, blade, store) -> int:
     from casrotor.sweep.rotor_branch import RotorSettings, inflow_orbit_rows, rotor_continuation, rotor_point_rows
     settings = RotorSettings(args.blades or rotor.geometry.n_blades, args.inflow, args.frame)
     with tqdm(total=len(mus) * len(args.theta0), disable=args.no_progress, desc="sweep", unit="pt") as bar:
-        for theta0 in args.theta0:
-            key = f"theta0={theta0:g}"
-            done = store.finished(key)
-            remaining = [m for m in mus if m not in done]
-            bar.update(len(mus) - len(remaining))
-            if not remaining:
-                continue
-            guess, last = store.warm_start(key)   # the blade orbit that started the last rotor point
+        # guess: the blade orbit that started the last rotor point
+        for key, theta0, remaining, guess, last in _pending_branches(args, store, mus, bar):
             base = options.operating_point(args, remaining[0], theta0)
 
             def save(pt, key=key, base=base):
