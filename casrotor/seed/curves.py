@@ -113,11 +113,12 @@ def curves_from_rows(rows, label: str = "lag-1") -> dict:
     """{(analysis, aero, theta0_deg): Curve} of the lag mode ("lag-1") from tidy rows (as
     written, or as read back from the CSV as strings). Another ``label`` (a rotor-level mode,
     "rotor lag-1 regressing", casrotor.seed.branch.ROTOR_PREFIX): the curves of the branches
-    that have rows of that label (no split partners: the rotor names each mode once)."""
+    that have rows of that label, with ``partner`` set at the points where the rotor has a
+    split lag pair (``_rotor_split_partner``)."""
     acc, seen, lag_rows = _lag_points(rows, label)
     if label != "lag-1":
         seen = {k: v for k, v in seen.items() if k in acc}
-        lag_rows = {}
+        lag_rows = _rotor_lag_rows(rows)
     for key, mus in seen.items():  # a converged point without a mode labelled lag-1: a gap
         have = {p[0] for p in acc.get(key, [])}
         for mu in sorted(mus - have):
@@ -126,7 +127,8 @@ def curves_from_rows(rows, label: str = "lag-1") -> dict:
     for key, pts in acc.items():
         pts.sort(key=lambda p: p[0])
         arr = np.array([p[:4] for p in pts], dtype=float)
-        partner = np.array([_split_partner(lag_rows.get((key, p[0]), ()), p[2]) for p in pts])
+        partner = np.array([_rotor_split_partner(lag_rows.get((key, p[0]), ()), label) if label != "lag-1"
+                            else _split_partner(lag_rows.get((key, p[0]), ()), p[2]) for p in pts])
         out[key] = Curve(key[0], key[1], key[2], arr[:, 0], arr[:, 1], arr[:, 2], arr[:, 3],
                          tuple(p[4] for p in pts), partner)
     return out
@@ -148,6 +150,45 @@ def _split_partner(lag_modes, frequency) -> float:
         return math.nan
     others = [d for lab, d, f in lag_modes if lab != "lag-1" and abs(f - frequency) < 1e-6]
     return min(others) if others else math.nan
+
+
+def _rotor_lag_rows(rows) -> dict:
+    """{(branch key, mu): [(label, damping, frequency)]} of the converged rotor-level lag-kind
+    rows ("rotor lag-..."), the modes among which a rotor split pair is looked for."""
+    out: dict = {}
+    for r in rows:
+        if not str(r["label"]).startswith(ROTOR_PREFIX + "lag-") or r["damping_per_s"] in ("", None):
+            continue
+        if str(r["converged"]) not in ("True", "true", "1"):
+            continue
+        key = (r["analysis"], r["aero"], float(r["theta0_deg"]))
+        out.setdefault((key, float(r["mu"])), []).append(
+            (r["label"], float(r["damping_per_s"]), float(r["frequency_per_rev"])))
+    return out
+
+
+# A multiplier on the negative (or positive) real axis has a rotating-frame frequency of exactly
+# k/2 /rev; what the labelling prints is that value to round-off (4e-16 in the seed runs), while
+# the closest unsplit rotor lag mode of the seed runs with dynamic inflow is 2.1e-3 /rev from
+# 1/2 (flt-G0, linear, theta0 0, mu 0.55). 1e-6 separates the two by three orders of magnitude.
+_LOCK_TOL_PER_REV = 1e-6
+
+
+def _rotor_split_partner(rotor_lag_modes, label) -> float:
+    """At a rotor point where two of the rotor's lag-kind modes are locked at the same k/2 /rev
+    (a split lag pair: two real multipliers), the damping [1/s] of the most damped locked mode
+    other than the curve's own (``label``), else NaN. Through a split the fixed-frame names
+    (regressing, collective, progressing) of the rotor's lag modes are not defined (the cyclic
+    modes next to the lock carry frequencies 4e-4-1e-3 /rev off it, and the locked pair is named
+    by proximity), so every named rotor lag mode of that point is marked, not only the locked
+    pair: no statement is judged on the rotor there, as none is on a blade split (Query.c)."""
+    by_half: dict = {}
+    for lab, d, f in rotor_lag_modes:
+        k = round(2.0 * f)
+        if k > 0 and abs(f - k / 2.0) < _LOCK_TOL_PER_REV:
+            by_half.setdefault(k, []).append((lab, d))
+    others = [d for modes in by_half.values() if len(modes) >= 2 for lab, d in modes if lab != label]
+    return max(others) if others else math.nan
 
 
 def read_results_csv(path) -> list:

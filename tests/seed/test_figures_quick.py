@@ -14,6 +14,7 @@ import pytest
 from casrotor.errors import ConvergenceError
 from casrotor.sweep.executors import SerialExecutor
 from casrotor.seed import CSV_COLUMNS, FigureSettings, curves_from_rows, replot, run_figures
+from casrotor.seed.curves import rotor_curve_sets
 
 ROOT = Path(__file__).resolve().parents[2]
 FIGS = ("fig6", "fig7", "fig8", "fig9", "fig10")
@@ -206,3 +207,39 @@ def test_reproduce_script_replots_a_csv_without_solving(tmp_path):
     assert script["main"](["--quick", "--from-csv", str(tmp_path / "in.csv"), "--out", str(out)]) == 0
     assert (out / "fig6.png").is_file() and (out / "statements.csv").is_file()
     assert read_csv(out / "seed_figures.csv") == read_csv(tmp_path / "in.csv")
+
+
+def test_rotor_split_lag_pair_marks_every_rotor_lag_mode_of_the_point():
+    """SYNTHETIC rotor rows: at mu = 0.5 two rotor lag modes are locked at 0.5/rev (a split pair,
+    real multipliers) while the regressing mode sits 4e-4 /rev off the lock; every rotor lag
+    curve gets a partner there (no fixed-frame name is defined through a split), none at 0.4
+    where all three modes are near 0.55/rev but none is locked."""
+    base = {"analysis": "flt-G0", "aero": "linear", "theta0_deg": "3.0", "converged": "True",
+            "accuracy_per_s": "", "tracking": "ok"}
+    modes = {"0.4": [("regressing", "0.32", "0.5497"), ("collective", "0.25", "0.5492"),
+                     ("progressing", "0.08", "0.5493")],
+             "0.5": [("regressing", "1.6", "0.5003774"), ("progressing", "-1.8", "0.5000000000000004")]}
+    rows = [base | {"mu": mu, "label": f"rotor lag-1 {name}", "damping_per_s": d, "frequency_per_rev": f}
+            for mu, ms in modes.items() for name, d, f in ms]
+    rows.append(base | {"mu": "0.5", "label": "rotor lag-2 progressing", "damping_per_s": "1.4",
+                        "frequency_per_rev": "0.5000000000000004"})
+    sets = rotor_curve_sets(rows)
+    prog = sets["lag-1 progressing"][("flt-G0", "linear", 3.0)]
+    reg = sets["lag-1 regressing"][("flt-G0", "linear", 3.0)]
+    assert np.isnan(prog.partner[0]) and prog.partner[1] == 1.4   # its locked other half
+    assert np.isnan(reg.partner[0]) and reg.partner[1] == 1.4     # named by proximity: marked too
+    assert "lag-1 collective" in sets and np.isnan(sets["lag-1 collective"][("flt-G0", "linear", 3.0)].damping[1])
+
+
+def test_shipped_dynamic_inflow_run_flags_rotor_splits_where_the_blade_splits():
+    """The shipped seed run with dynamic inflow (docs/figures/seed_dynamic_inflow): the rotor
+    points flagged as split are exactly those where the isolated blade has a split lag pair."""
+    from pathlib import Path
+    from casrotor.seed.curves import read_results_csv
+    path = Path(__file__).resolve().parents[2] / "docs/figures/seed_dynamic_inflow/seed_figures.csv"
+    rows = read_results_csv(str(path))
+    blade = {(k, float(m)) for k, c in curves_from_rows(rows).items()
+             for m, p in zip(c.mu, c.partner) if np.isfinite(p)}
+    rotor = {(k, float(m)) for cs in rotor_curve_sets(rows).values() for k, c in cs.items()
+             for m, p in zip(c.mu, c.partner) if np.isfinite(p)}
+    assert blade and rotor == blade
