@@ -31,15 +31,15 @@ import math
 import os
 import sys
 import time
-from concurrent.futures import ProcessPoolExecutor
-from multiprocessing import get_context
-
 import numpy as np
+
+from casrotor import interrupts
 
 from casrotor.design.assumptions import RIGID_STUDY, latin_hypercube, nominal_values, unknown
 from casrotor.design.verdict_robustness import (BRANCHES, ELASTIC, RIGID, RIGID_HALVES, SEED_MUS, bisect_flip,
                                                 branch_rows, damping_at, judge, robustness, stall_metrics)
 from casrotor.io import write_csv
+from casrotor.sweep.executors import ProcessExecutor
 
 TORNADO_MUS = (0.0, 0.25, 0.4, 0.55)
 # exact sensitivities available per theory (casrotor.design.rotor_parameters)
@@ -187,18 +187,23 @@ def run_tasks(tasks, out, workers, resume, log, judge_only=False):
     log(f"{len(walls)} branches reused, {len(todo)} to solve on {workers} worker(s), "
         f"{len(tasks) - len(walls) - len(todo)} missing")
     done = 0
-    with ProcessPoolExecutor(max_workers=workers, mp_context=get_context("spawn")) as pool:
-        for t, (vid, r, wall, cpu) in zip(todo, pool.map(solve_task, todo)):
-            path = _task_path(out, t)
+
+    def save(i, result):  # each branch on disk as it finishes, so --resume loses none of them
+        nonlocal done
+        t, (vid, r, wall, cpu) = todo[i], result
+        path = _task_path(out, t)
+        with interrupts.critical():  # a signal waits until the file is whole
             with open(path, "w") as f:
                 json.dump({"task": [t[0], t[1], t[2], t[3]] + list(t[6:7]), "rows": r, "wall_time_s": wall,
                            "cpu_time_s": cpu}, f)
-            rows.setdefault(vid, []).extend(r)
-            walls[os.path.basename(path)] = wall
-            cpus[os.path.basename(path)] = cpu
-            done += 1
-            log(f"  [{done}/{len(todo)}] {vid} {t[6] if len(t) > 6 else RIGID} {t[2]} theta0={t[3]:g}: {wall:.0f} s "
-                f"({cpu:.0f} s CPU)")
+        rows.setdefault(vid, []).extend(r)
+        walls[os.path.basename(path)] = wall
+        cpus[os.path.basename(path)] = cpu
+        done += 1
+        log(f"  [{done}/{len(todo)}] {vid} {t[6] if len(t) > 6 else RIGID} {t[2]} theta0={t[3]:g}: {wall:.0f} s "
+            f"({cpu:.0f} s CPU)")
+
+    ProcessExecutor(workers).run(solve_task, todo, on_result=save)
     return rows, walls, cpus
 
 
@@ -412,13 +417,12 @@ def bisect_flips(args, rob, verdicts, rows, rotor, mus, log):
     frows = []
     if ftasks:
         log(f"bisecting {len(ftasks)} flip(s)")
-        with ProcessPoolExecutor(max_workers=args.workers, mp_context=get_context("spawn")) as pool:
-            for sid, u, a, b, va, vb, seen in pool.map(flip_task, ftasks):
-                branches = next(t[5] for t in ftasks if t[0] == sid and t[1] == u)
-                frows.append({"statement": sid, "unknown": u, "nominal_side": a, "flipped_side": b,
-                              "verdict_nominal_side": va, "verdict_flipped_side": vb or "",
-                              "evaluations": "; ".join(f"{x:.6g}:{v}" for x, v in seen),
-                              "branches": "; ".join(f"{an}/{aero}/{th:g}" for an, aero, th in branches)})
+        for sid, u, a, b, va, vb, seen in ProcessExecutor(args.workers).run(flip_task, ftasks):
+            branches = next(t[5] for t in ftasks if t[0] == sid and t[1] == u)
+            frows.append({"statement": sid, "unknown": u, "nominal_side": a, "flipped_side": b,
+                          "verdict_nominal_side": va, "verdict_flipped_side": vb or "",
+                          "evaluations": "; ".join(f"{x:.6g}:{v}" for x, v in seen),
+                          "branches": "; ".join(f"{an}/{aero}/{th:g}" for an, aero, th in branches)})
     write_csv(os.path.join(args.out, "flips.csv"), frows,
               list(frows[0]) if frows else ["statement", "unknown", "nominal_side", "flipped_side"])
 
@@ -443,7 +447,23 @@ def write_robustness(out, rob, verdicts):
 
 
 def main(argv=None):
+    """Run the study; 0 when done, 130/143 when stopped by SIGINT/SIGTERM (the branches finished
+    by then are on disk, and --resume reuses them)."""
     args = parse_args(argv)
+    # SIGTERM's default action would kill this process and leave its workers solving; the
+    # handlers record the signal, the executor terminates the workers (casrotor.interrupts)
+    interrupts.install(hard_exit_after=1.0 if argv is None else None)
+    try:
+        return study(args)
+    except KeyboardInterrupt:
+        if argv is None:
+            interrupts.finish(interrupts.exit_code())
+        interrupts.report()
+        return interrupts.exit_code()
+
+
+def study(args):
+    """The study of the parsed ``args`` (module docstring)."""
     if args.replot:
         replot(args.out, args.figures_dir)
         return 0
