@@ -98,7 +98,8 @@ def worker(spec: dict) -> dict:
     from casrotor.rotor import load_rotor
     api = TreeAPI(spec.get("spanwise", "seed"))
     out = {"structure": spec["structure"], "aero": spec["aero"], "method": spec["method"],
-           "import_rss_mb": round(peak_rss_mb(), 1), "casrotor_file": casrotor.__file__}
+           "import_rss_mb": round(peak_rss_mb(), 1), "casrotor_file": casrotor.__file__,
+           "inflow": "uniform", "blades": 1}  # the isolated blade; rotor_case overrides both
     rotor = load_rotor()
     point = spec["point"]
     op = api.OperatingPoint.from_degrees(**point)

@@ -13,7 +13,10 @@ import sys
 FIELDS = ["structure", "aero", "n_x", "method", "model_s", "cold_s", "cold_cpu_s", "cold_iter",
           "warm_s", "warm_cpu_s", "warm_iter", "step_s", "step_cpu_s", "step_iter", "compile_s", "peak_rss_mb",
           "import_rss_mb", "lag_damping_per_s", "lag_frequency_per_rev", "thrust_coefficient", "error"]
-CSV_FIELDS = FIELDS + ["col_sho_diff", "scipy_ratio"]
+# inflow: 'uniform' (the isolated blade under momentum inflow) or 'dynamic' (the whole rotor of
+# `blades` blades with Pitt-Peters inflow, n_x its states): without it a rotor row is told from a
+# blade row only by n_x
+CSV_FIELDS = FIELDS + ["col_sho_diff", "scipy_ratio", "inflow", "blades"]
 
 LEGEND = ("cold/warm/step: wall seconds; cpu: process seconds; it: iterations (IPOPT or Newton); RSS: peak "
           "resident memory of the (model, method) process; |col-sho|: lag damping difference collocation vs "

@@ -66,6 +66,7 @@ def test_tiny_run_matches_a_direct_stability_point(tmp_path, capsys):
     assert len(rows) == 1 and rows[0]["error"] == ""
     row = rows[0]
     assert (row["structure"], row["aero"], row["method"], row["n_x"]) == ("rigid-flap-lag", "linear", "collocation", "4")
+    assert (row["inflow"], row["blades"]) == ("uniform", "1")   # the isolated blade
     lag = float(row["lag_damping_per_s"])
     assert math.isfinite(lag) and lag != 0.0
     assert float(row["cold_s"]) > 0 and float(row["step_s"]) > 0

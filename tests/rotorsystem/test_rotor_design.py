@@ -122,6 +122,7 @@ def test_bench_rotor_level_row(tmp_path, capsys):
     text = csv.read_text().splitlines()
     head, row = text[0].split(","), text[1].split(",")
     assert row[head.index("n_x")] == "15" and row[head.index("error")] == ""
+    assert (row[head.index("inflow")], row[head.index("blades")]) == ("dynamic", "3")
 
 
 @pytest.mark.parametrize("argv, word", [
