@@ -84,6 +84,11 @@ ELASTIC_SCHEDULE = (
     ("quasisteady", ALL_ANALYSES, (0.0, 3.0), ("lock_number", "cm0", "polar_gyration_per_chord", "cl0", "cd0")),
     ("dynamic-stall", (RIGID,), (0.0,), ("stall_angle_shift_deg", "lock_number")),
     ("dynamic-stall", (RIGID,), (3.0,), ("nominal", "onera_set", "stall_angle_shift_deg", "lock_number")),
+    # dynamic stall on the elastic analyses (statements 24-46 read these curves), the unknowns
+    # that act on it most first: flt-G1 at theta0 = 0 alone feeds eight statements (32-40)
+    ("dynamic-stall", ("flt-G1",), (0.0,), ("nominal", "onera_set", "stall_angle_shift_deg", "lock_number")),
+    ("dynamic-stall", ELASTIC, (0.0, 3.0), ("nominal",)),
+    ("dynamic-stall", ELASTIC, (0.0, 3.0), ("onera_set", "stall_angle_shift_deg", "lock_number")),
 )
 # Unknowns that act on some theories only: the table deformation (stall-angle shift) reaches the
 # stall theories, the ONERA set dynamic stall; such a variant's other branches are the nominal
@@ -115,7 +120,7 @@ def elastic_plan(rotor):
     """(plan, tasks) of the elastic study: plan [(variant id, values, (unknown, value) or None)],
     tasks in ELASTIC_SCHEDULE order (variant id, values, aero, theta0, mus, intervals, analysis)."""
     nominal = nominal_values(rotor)
-    plan, seen, tasks = [], set(), []
+    plan, seen, tasks, queued = [], set(), [], set()
     for aero, analyses, collectives, names in ELASTIC_SCHEDULE:
         for name in names:
             variants = ([("nominal", {}, None)] if name == "nominal" else
@@ -127,7 +132,9 @@ def elastic_plan(rotor):
                     plan.append((vid, values, oat))
                 for analysis in analyses:
                     for th in collectives:
-                        tasks.append((vid, values, aero, th, ELASTIC_MUS, ELASTIC_INTERVALS[aero], analysis))
+                        if (vid, aero, th, analysis) not in queued:  # a later stage may repeat a branch
+                            queued.add((vid, aero, th, analysis))
+                            tasks.append((vid, values, aero, th, ELASTIC_MUS, ELASTIC_INTERVALS[aero], analysis))
     return plan, tasks
 
 

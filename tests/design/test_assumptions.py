@@ -227,15 +227,22 @@ def test_elastic_schedule_solves_each_unknown_only_where_it_acts(rotor):
     assert len(keys) == len(set(keys))  # no branch solved twice
     for vid, values, aero, th, mus, intervals, analysis in tasks:
         assert analysis in ANALYSIS_BY_KEY and intervals == study.ELASTIC_INTERVALS[aero]
-        # the table shift and the ONERA set do not enter linear theory; dynamic stall: rigid blade only
+        # the table shift and the ONERA set do not enter linear theory; the ONERA set only
+        # dynamic stall; dynamic stall only the unknowns that act on it
         if "stall_angle_shift_deg" in values or "onera_set" in values:
             assert aero != "linear"
-        if "onera_set" in values or aero == "dynamic-stall":
-            assert aero == "dynamic-stall" and analysis == "rigid-flap-lag"
-    # every elastic analysis of the nominal rotor with both linear and quasisteady theory
+        if "onera_set" in values:
+            assert aero == "dynamic-stall"
+        if aero == "dynamic-stall":
+            assert set(values) <= {"onera_set", "stall_angle_shift_deg", "lock_number"}
+    # every elastic analysis of the nominal rotor with every theory, both collectives
     for analysis in ("flap-lag", "flt-G0", "flt-G1", "modified-flt"):
-        for aero in ("linear", "quasisteady"):
-            assert ("nominal", analysis, aero, 3.0) in keys
+        for aero in ("linear", "quasisteady", "dynamic-stall"):
+            assert {("nominal", analysis, aero, th) for th in (0.0, 3.0)} <= set(keys)
+    # flt-G1 at theta0 = 0 with dynamic stall (statements 32-40) comes before the other
+    # elastic dynamic-stall branches
+    ds = [k for k in keys if k[2] == "dynamic-stall" and k[1] != "rigid-flap-lag"]
+    assert all(k[1:] == ("flt-G1", "dynamic-stall", 0.0) for k in ds[:6])
     walls = study.wall_table({"nominal__flt-G1__linear__0.json": 10.0, "nominal__linear__3.json": 2.0,
                               "oat_cd0=0.008__flt-G1__linear__0.json": 20.0})
     assert walls["flt-G1 linear theta0=0"] == {"n": 2, "mean": 15.0, "min": 10.0, "max": 20.0}
