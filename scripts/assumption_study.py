@@ -84,6 +84,10 @@ ELASTIC_SCHEDULE = (
     ("quasisteady", ALL_ANALYSES, (0.0, 3.0), ("lock_number", "cm0", "polar_gyration_per_chord", "cl0", "cd0")),
     ("dynamic-stall", (RIGID,), (0.0,), ("stall_angle_shift_deg", "lock_number")),
     ("dynamic-stall", (RIGID,), (3.0,), ("nominal", "onera_set", "stall_angle_shift_deg", "lock_number")),
+    # flap-lag-torsion with G = 0.63 (statement 15 compares it with the modified model; on linear
+    # theory alone, since a statement that needs every theory close fails on any one of them)
+    ("linear", ("flt-G0.63",), (0.0, 3.0), ("nominal", "lock_number", "cm0", "polar_gyration_per_chord", "cl0",
+                                            "cd0")),
     # dynamic stall on the elastic analyses (statements 24-46 read these curves), the unknowns
     # that act on it most first: flt-G1 at theta0 = 0 alone feeds eight statements (32-40)
     ("dynamic-stall", ("flt-G1",), (0.0,), ("nominal", "onera_set", "stall_angle_shift_deg", "lock_number")),
