@@ -127,6 +127,20 @@ def damping_at(rows, aero, theta0_deg, mu, analysis=RIGID) -> float:
     return math.nan
 
 
+# Query.window's NotComputed text: the branch was solved, but the model's own lag mode leaves too
+# few points in the criterion's window (unconverged orbits, split lag pairs, mode switches)
+UNJUDGEABLE = "too few converged, unambiguous points"
+
+
+def _unjudgeable_everywhere(sid, verdicts, nominal_evidence) -> bool:
+    """Whether statement ``sid`` cannot be judged on the nominal rotor because of its own
+    solution (UNJUDGEABLE), and on no variant either: each variant is UNJUDGEABLE too or lacks
+    the branch (a study that solves the branch for some unknowns only)."""
+    if UNJUDGEABLE not in nominal_evidence:
+        return False
+    return all(v[sid][0] == "not computed" for v in verdicts.values())
+
+
 def robustness(verdicts: dict, oat: dict, nominal: dict, missing="not computed on the rigid blade") -> dict:
     """Robustness verdict per statement id.
 
@@ -134,8 +148,10 @@ def robustness(verdicts: dict, oat: dict, nominal: dict, missing="not computed o
     one-at-a-time ends, joint sample); oat: {variant id: (unknown, value)} for the one-at-a-time
     variants; nominal: the nominal variant's verdicts. Returns {statement id: {"verdict": text,
     "counts": {verdict: n}, "flips": [(unknown, value, verdict)]}}: "agrees for all sampled
-    rotors" / "differs for all sampled rotors" / ``missing`` (no variant computed it) / "needs test
-    data" / "mechanism, not checked" / "depends on X, Y" (X the unknowns whose one-at-a-time end
+    rotors" / "differs for all sampled rotors" / ``missing`` (no variant computed it) / "not
+    judgeable for any sampled rotor (<why>)" (every branch it needs was solved, but the lag mode
+    leaves too few unambiguous points in its window, on the nominal rotor and every variant) /
+    "needs test data" / "mechanism, not checked" / "depends on X, Y" (X the unknowns whose one-at-a-time end
     changes the nominal verdict; "depends (joint sample only)" when only a joint sample flips it)."""
     out = {}
     for sid, (nom, _ev) in nominal.items():
@@ -149,6 +165,8 @@ def robustness(verdicts: dict, oat: dict, nominal: dict, missing="not computed o
         if not judged:
             word = {"needs test data": "needs test data", "mechanism, not checked": "mechanism, not checked"}.get(
                 nom, missing)
+            if word == missing and _unjudgeable_everywhere(sid, verdicts, _ev):
+                word = f"not judgeable for any sampled rotor ({_ev})"
         elif len(judged) == 1:
             word = f"{next(iter(judged))} for all sampled rotors"
             if sum(counts.values()) > sum(judged.values()):

@@ -243,3 +243,23 @@ def test_shipped_dynamic_inflow_run_flags_rotor_splits_where_the_blade_splits():
     rotor = {(k, float(m)) for cs in rotor_curve_sets(rows).values() for k, c in cs.items()
              for m, p in zip(c.mu, c.partner) if np.isfinite(p)}
     assert blade and rotor == blade
+
+
+def test_a_window_short_of_grid_points_is_told_apart_from_a_short_solution():
+    """SYNTHETIC curve on the assumption study's coarse grid (0, 0.15, 0.3, 0.45, 0.55): the
+    window 0.25..0.4 holds one grid point (a grid gap, its own message); 0.4..0.55 holds two, one
+    unconverged (the solution's gap, the message verdict_robustness.UNJUDGEABLE looks for)."""
+    from casrotor.design.verdict_robustness import UNJUDGEABLE
+    from casrotor.seed.statements.query import CurveQuery, NotComputed
+    base = {"analysis": "flt-G0", "aero": "linear", "theta0_deg": "3.0", "label": "lag-1",
+            "frequency_per_rev": "0.6", "accuracy_per_s": "", "tracking": "ok"}
+    rows = [base | {"mu": mu, "damping_per_s": d, "converged": ok}
+            for mu, d, ok in (("0.0", "0.1", "True"), ("0.15", "0.2", "True"), ("0.3", "0.3", "True"),
+                              ("0.45", "0.2", "True"), ("0.55", "", "False"))]
+    q = CurveQuery(curves_from_rows(rows))
+    c = q.c("flt-G0", "linear", 3.0)
+    with pytest.raises(NotComputed, match="the mu grid has 1 point"):
+        q.window(c, 0.25, 0.4)
+    with pytest.raises(NotComputed, match=UNJUDGEABLE):
+        q.window(c, 0.4, 0.55)
+    assert len(q.window(c, 0.0, 0.3)[0]) == 3

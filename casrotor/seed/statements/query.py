@@ -59,8 +59,12 @@ class CurveQuery:
     @staticmethod
     def window(c, lo, hi):
         """(mu, damping) of the finite points with lo <= mu <= hi; NotComputed unless at least
-        two and 75 % of the window's points are there."""
+        two and 75 % of the window's points are there (and, with its own message, when the mu grid
+        itself has fewer than two points in the window)."""
         m = (c.mu >= lo - 1e-9) & (c.mu <= hi + 1e-9)
+        if m.sum() < 2:  # a coarse grid (the assumption study's), not the solution, is short here
+            raise NotComputed(f"{c.analysis}/{c.aero}/theta0={c.theta0_deg:g}: the mu grid has {int(m.sum())} "
+                              f"point(s) in mu {lo:g}..{hi:g}, the criterion needs two")
         ok = m & np.isfinite(c.damping)
         if ok.sum() < max(2, int(m.sum() * 0.75)):
             raise NotComputed(f"{c.analysis}/{c.aero}/theta0={c.theta0_deg:g}: too few converged, unambiguous "
