@@ -76,6 +76,13 @@ ALL_ANALYSES = (RIGID,) + ELASTIC
 # rigid dynamic-stall curve alone (24 needs two points in mu 0.25..0.4), while statements 17-23
 # read the quasisteady curves of every analysis. The hinge offset, the lag
 # structural damping and the hinge sequence belong to the rigid blade only (the rigid study).
+# The elastic joint sample: a Latin hypercube over the unknowns the elastic analyses see (the
+# stall shift too, so that a later stall-theory stage can reuse the same rotors). 4 rotors: one
+# rotor costs about 5 min with linear theory on one worker (the wall-time table of
+# docs/assumptions.md), so the stage fits in 20 min; the seed is the default study's.
+JOINT = "joint sample"
+ELASTIC_JOINT_NAMES = ("lock_number", "cd0", "stall_angle_shift_deg", "cl0", "cm0", "polar_gyration_per_chord")
+ELASTIC_JOINT_SAMPLES, ELASTIC_JOINT_SEED = 4, 15
 ELASTIC_SCHEDULE = (
     ("linear", ALL_ANALYSES, (0.0, 3.0), ("nominal", "lock_number", "cm0")),
     ("dynamic-stall", (RIGID,), (0.0,), ("nominal", "onera_set")),
@@ -92,6 +99,9 @@ ELASTIC_SCHEDULE = (
     # that act on it most first: flt-G1 at theta0 = 0 alone feeds eight statements (32-40)
     ("dynamic-stall", ("flt-G1",), (0.0,), ("nominal", "onera_set", "stall_angle_shift_deg", "lock_number")),
     ("dynamic-stall", ELASTIC, (0.0, 3.0), ("nominal",)),
+    # a joint sample of the elastic unknowns with linear theory (the one-at-a-time ends above
+    # cannot show a flip that needs two unknowns to move together)
+    ("linear", ALL_ANALYSES, (0.0, 3.0), (JOINT,)),
     ("dynamic-stall", ELASTIC, (0.0, 3.0), ("onera_set", "stall_angle_shift_deg", "lock_number")),
 )
 # Unknowns that act on some theories only: the table deformation (stall-angle shift) reaches the
@@ -127,9 +137,14 @@ def elastic_plan(rotor):
     plan, seen, tasks, queued = [], set(), [], set()
     for aero, analyses, collectives, names in ELASTIC_SCHEDULE:
         for name in names:
-            variants = ([("nominal", {}, None)] if name == "nominal" else
-                        [(_vid(name, end), {name: end}, (name, end)) for end in unknown(name).ends
-                         if end != nominal[name]])
+            if name == "nominal":
+                variants = [("nominal", {}, None)]
+            elif name == JOINT:
+                variants = [(f"elhs_{i:03d}", v, None) for i, v in enumerate(
+                    latin_hypercube(ELASTIC_JOINT_SAMPLES, ELASTIC_JOINT_SEED, names=ELASTIC_JOINT_NAMES))]
+            else:
+                variants = [(_vid(name, end), {name: end}, (name, end)) for end in unknown(name).ends
+                            if end != nominal[name]]
             for vid, values, oat in variants:
                 if vid not in seen:
                     seen.add(vid)

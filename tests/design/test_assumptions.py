@@ -234,6 +234,25 @@ def test_polar_gyration_variant_keeps_table1(rotor):
         make_variant(rotor, {"polar_gyration_per_chord": 0.3, "hinge_offset": 0.08})
 
 
+def test_elastic_joint_sample_keeps_table1_for_every_sampled_rotor(rotor):
+    """The elastic study's joint sample (the Lock number, C_d0, the stall shift, C_l0, C_m0 and k_m
+    moved together): the rigid Table 1 frequencies exact, the elastic ones within the 1 % the
+    structure identification holds them to (k_m moves them by the residual coupling only)."""
+    study = _study_script()
+    plan, tasks = study.elastic_plan(rotor)
+    joint = [p for p in plan if p[0].startswith("elhs_")]
+    assert len(joint) == study.ELASTIC_JOINT_SAMPLES
+    for vid, values, oat in joint:
+        assert oat is None and set(values) == set(study.ELASTIC_JOINT_NAMES)
+        v = make_variant(rotor, values)
+        flap, lag = rigid_frequencies(v.rotor)
+        assert abs(flap - 1.105) < 1e-9 and abs(lag - 0.604) < 1e-9, values
+        assert 0.0 <= v.frequency_change < 0.01, values
+        # linear theory on every analysis at both collectives
+        assert {(t[6], t[3]) for t in tasks if t[0] == vid and t[2] == "linear"} == {
+            (a, th) for a in study.ALL_ANALYSES for th in (0.0, 3.0)}
+
+
 def test_elastic_schedule_solves_each_unknown_only_where_it_acts(rotor):
     from casrotor.seed.settings import ANALYSIS_BY_KEY
     study = _study_script()
@@ -247,7 +266,8 @@ def test_elastic_schedule_solves_each_unknown_only_where_it_acts(rotor):
         assert analysis in ANALYSIS_BY_KEY and intervals == study.ELASTIC_INTERVALS[aero]
         # the table shift and the ONERA set do not enter linear theory; the ONERA set only
         # dynamic stall; dynamic stall only the unknowns that act on it
-        if "stall_angle_shift_deg" in values or "onera_set" in values:
+        # (a one-at-a-time variant; the joint sample's rotors carry every elastic unknown)
+        if vid.startswith("oat_") and ("stall_angle_shift_deg" in values or "onera_set" in values):
             assert aero != "linear"
         if "onera_set" in values:
             assert aero == "dynamic-stall"
