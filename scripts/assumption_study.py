@@ -38,7 +38,8 @@ from casrotor import interrupts
 from casrotor.design.assumptions import RIGID_STUDY, latin_hypercube, nominal_values, unknown
 from casrotor.design.verdict_robustness import (BRANCHES, ELASTIC, RIGID, RIGID_HALVES, SEED_MUS, bisect_flip,
                                                 branch_rows, damping_at, judge, robustness, stall_metrics)
-from casrotor.io import write_csv
+from casrotor.errors import CasrotorError
+from casrotor.io import write_csv, write_text
 from casrotor.sweep.executors import ProcessExecutor
 
 TORNADO_MUS = (0.0, 0.25, 0.4, 0.55)
@@ -96,7 +97,8 @@ ELASTIC_SCHEDULE = (
     ("linear", ("flt-G0.63",), (0.0, 3.0), ("nominal", "lock_number", "cm0", "polar_gyration_per_chord", "cl0",
                                             "cd0")),
     # dynamic stall on the elastic analyses (statements 24-46 read these curves), the unknowns
-    # that act on it most first: flt-G1 at theta0 = 0 alone feeds eight statements (32-40)
+    # that act on it most first: statements 32-36 read flt-G1 at theta0 = 0 and no other
+    # elastic dynamic-stall branch
     ("dynamic-stall", ("flt-G1",), (0.0,), ("nominal", "onera_set", "stall_angle_shift_deg", "lock_number")),
     ("dynamic-stall", ELASTIC, (0.0, 3.0), ("nominal",)),
     # a joint sample of the elastic unknowns with linear theory (the one-at-a-time ends above
@@ -219,9 +221,11 @@ def run_tasks(tasks, out, workers, resume, log, judge_only=False):
         t, (vid, r, wall, cpu) = todo[i], result
         path = _task_path(out, t)
         with interrupts.critical():  # a signal waits until the file is whole
-            with open(path, "w") as f:
-                json.dump({"task": [t[0], t[1], t[2], t[3]] + list(t[6:7]), "rows": r, "wall_time_s": wall,
-                           "cpu_time_s": cpu}, f)
+            # written whole or not at all (a killed process leaves no truncated file for --resume)
+            # (json.dumps, not casrotor.io.write_json: the rows keep the format --resume and the
+            # earlier sessions' files share)
+            write_text(path, json.dumps({"task": [t[0], t[1], t[2], t[3]] + list(t[6:7]), "rows": r,
+                                         "wall_time_s": wall, "cpu_time_s": cpu}))
         rows.setdefault(vid, []).extend(r)
         walls[os.path.basename(path)] = wall
         cpus[os.path.basename(path)] = cpu
@@ -481,6 +485,9 @@ def main(argv=None):
     interrupts.install(hard_exit_after=1.0 if argv is None else None)
     try:
         return study(args)
+    except CasrotorError as exc:  # bad input (e.g. --workers 0): one line, its exit code
+        print(f"assumption_study: error: {exc}", file=sys.stderr)
+        return exc.exit_code
     except KeyboardInterrupt:
         if argv is None:
             interrupts.finish(interrupts.exit_code())

@@ -101,7 +101,9 @@ def run_worker(module: str, spec: dict, timeout: float, blas_threads: str = "1")
     """``<module>.worker(spec)`` in a fresh process on ``spec["tree"]`` (default: the running
     casrotor's). Returns its result, or ``spec | {"error": ...}`` (timeout, or the last line of
     the worker's stderr) so that a failed case is a row, not a crash of the driver."""
-    spec = spec | {"tree": spec.get("tree") or default_tree()}
+    spec = spec | {"tree": spec.get("tree") or default_tree(),
+                   # a failed case's row names its inflow too (casrotor.bench.report.CSV_FIELDS)
+                   "inflow": spec.get("inflow", "uniform"), "blades": spec.get("blades", 1)}
     try:
         res = subprocess.run(worker_command(module, spec), capture_output=True, text=True,
                              timeout=timeout, env=worker_env(spec["tree"], blas_threads))

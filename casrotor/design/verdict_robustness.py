@@ -24,7 +24,7 @@ import numpy as np
 from casrotor.seed.curves import curves_from_rows
 from casrotor.seed.statements import evaluate_statements
 from casrotor.seed.statements.criteria import s_drop, s_trend
-from casrotor.seed.statements.query import CLOSE, CurveQuery, NotComputed
+from casrotor.seed.statements.query import CLOSE, SHORT_GRID, SHORT_SOLUTION, CurveQuery, NotComputed
 
 RIGID = "rigid-flap-lag"
 ELASTIC = ("flap-lag", "flt-G0", "flt-G1", "modified-flt")  # the seed's elastic analyses
@@ -127,18 +127,20 @@ def damping_at(rows, aero, theta0_deg, mu, analysis=RIGID) -> float:
     return math.nan
 
 
-# Query.window's NotComputed text: the branch was solved, but the model's own lag mode leaves too
-# few points in the criterion's window (unconverged orbits, split lag pairs, mode switches)
-UNJUDGEABLE = "too few converged, unambiguous points"
-
-
-def _unjudgeable_everywhere(sid, verdicts, nominal_evidence) -> bool:
-    """Whether statement ``sid`` cannot be judged on the nominal rotor because of its own
-    solution (UNJUDGEABLE), and on no variant either: each variant is UNJUDGEABLE too or lacks
-    the branch (a study that solves the branch for some unknowns only)."""
-    if UNJUDGEABLE not in nominal_evidence:
-        return False
-    return all(v[sid][0] == "not computed" for v in verdicts.values())
+def _unjudgeable(sid, verdicts, nominal_evidence) -> str | None:
+    """Why statement ``sid`` cannot be judged for any sampled rotor, or None: the nominal rotor
+    and at least one variant fail on the model's own solution (query.SHORT_SOLUTION: too few converged, unambiguous points in a
+    window), no rotor fails on a window the mu grid leaves short (query.SHORT_GRID), and the
+    other rotors lack the branch. Only the first NotComputed of a criterion is seen, so this
+    says what stopped the judging, not that every other branch it reads was fine."""
+    if SHORT_SOLUTION not in nominal_evidence:
+        return None
+    texts = [v[sid] for vid, v in verdicts.items() if vid != "nominal"]
+    if any(word != "not computed" or SHORT_GRID in text for word, text in texts):
+        return None
+    if not any(SHORT_SOLUTION in text for _word, text in texts):  # the nominal rotor alone
+        return f"not judgeable on the nominal rotor ({nominal_evidence}); not solved on the variants"
+    return f"not judgeable for any sampled rotor ({nominal_evidence})"
 
 
 def robustness(verdicts: dict, oat: dict, nominal: dict, missing="not computed on the rigid blade") -> dict:
@@ -149,8 +151,9 @@ def robustness(verdicts: dict, oat: dict, nominal: dict, missing="not computed o
     variants; nominal: the nominal variant's verdicts. Returns {statement id: {"verdict": text,
     "counts": {verdict: n}, "flips": [(unknown, value, verdict)]}}: "agrees for all sampled
     rotors" / "differs for all sampled rotors" / ``missing`` (no variant computed it) / "not
-    judgeable for any sampled rotor (<why>)" (every branch it needs was solved, but the lag mode
-    leaves too few unambiguous points in its window, on the nominal rotor and every variant) /
+    judgeable for any sampled rotor (<why>)" (the lag mode leaves too few unambiguous points in
+    a window the criterion reads, on the nominal rotor and on every variant that solved the
+    branch: ``_unjudgeable``) /
     "needs test data" / "mechanism, not checked" / "depends on X, Y" (X the unknowns whose one-at-a-time end
     changes the nominal verdict; "depends (joint sample only)" when only a joint sample flips it)."""
     out = {}
@@ -165,8 +168,8 @@ def robustness(verdicts: dict, oat: dict, nominal: dict, missing="not computed o
         if not judged:
             word = {"needs test data": "needs test data", "mechanism, not checked": "mechanism, not checked"}.get(
                 nom, missing)
-            if word == missing and _unjudgeable_everywhere(sid, verdicts, _ev):
-                word = f"not judgeable for any sampled rotor ({_ev})"
+            if word == missing:
+                word = _unjudgeable(sid, verdicts, _ev) or word
         elif len(judged) == 1:
             word = f"{next(iter(judged))} for all sampled rotors"
             if sum(counts.values()) > sum(judged.values()):

@@ -70,7 +70,9 @@ class Curve:
     frequency: np.ndarray
     accuracy: np.ndarray = field(default=None)
     tracking: tuple = field(default=None)  # casrotor.sweep.continuation's mode-tracking verdict per point
-    partner: np.ndarray = field(default=None)  # the other (more damped) half of a split lag pair, else NaN
+    # the other (more damped) half of a split lag pair, else NaN; on a rotor curve, the more
+    # damped locked mode wherever the rotor's lag-1 modes split (_rotor_split_partner)
+    partner: np.ndarray = field(default=None)
 
     @property
     def n_failed(self) -> int:
@@ -167,27 +169,31 @@ def _rotor_lag_rows(rows) -> dict:
     return out
 
 
-# A multiplier on the negative (or positive) real axis has a rotating-frame frequency of exactly
-# k/2 /rev; what the labelling prints is that value to round-off (4e-16 in the seed runs), while
-# the closest unsplit rotor lag mode of the seed runs with dynamic inflow is 2.1e-3 /rev from
-# 1/2 (flt-G0, linear, theta0 0, mu 0.55). 1e-6 separates the two by three orders of magnitude.
+# A multiplier on the real axis has a rotating-frame frequency of exactly k/2 /rev; what the
+# labelling prints is that value to round-off (4e-16 in the seed runs with dynamic inflow), while
+# the closest unlocked rotor lag mode there is 2.4e-4 /rev from 1/2 (flt-G1, linear, theta0 3,
+# mu 0.5, the regressing mode next to a lock). 1e-6 separates the two by over two orders.
 _LOCK_TOL_PER_REV = 1e-6
 
 
 def _rotor_split_partner(rotor_lag_modes, label) -> float:
-    """At a rotor point where two of the rotor's lag-kind modes are locked at the same k/2 /rev
-    (a split lag pair: two real multipliers), the damping [1/s] of the most damped locked mode
-    other than the curve's own (``label``), else NaN. Through a split the fixed-frame names
-    (regressing, collective, progressing) of the rotor's lag modes are not defined (the cyclic
-    modes next to the lock carry frequencies 4e-4-1e-3 /rev off it, and the locked pair is named
-    by proximity), so every named rotor lag mode of that point is marked, not only the locked
-    pair: no statement is judged on the rotor there, as none is on a blade split (Query.c)."""
+    """At a rotor point where two rotor lag modes, one of them a "rotor lag-1 ..." mode, are
+    locked at the same k/2 /rev (a split lag pair of the first lag mode: two real multipliers),
+    the damping [1/s] of the most damped locked mode other than the curve's own (``label``),
+    else NaN. Through a split the fixed-frame names (regressing, collective, progressing) of the
+    rotor's first lag modes are not defined (the cyclic modes next to the lock carry frequencies
+    2.4e-4-2.8e-3 /rev off it, and the locked pair is named by proximity), so every rotor lag-1
+    curve of that point is marked, not only the locked pair's: no statement is judged on the
+    rotor there, as none is on a blade split (Query.c). For a curve outside the locked pair
+    the value is the pair's more damped half, not a half of its own."""
     by_half: dict = {}
     for lab, d, f in rotor_lag_modes:
         k = round(2.0 * f)
-        if k > 0 and abs(f - k / 2.0) < _LOCK_TOL_PER_REV:
+        if abs(f - k / 2.0) < _LOCK_TOL_PER_REV:
             by_half.setdefault(k, []).append((lab, d))
-    others = [d for modes in by_half.values() if len(modes) >= 2 for lab, d in modes if lab != label]
+    locked = [modes for modes in by_half.values()
+              if len(modes) >= 2 and any(lab.startswith(ROTOR_PREFIX + "lag-1 ") for lab, _ in modes)]
+    others = [d for modes in locked for lab, d in modes if lab != label]
     return max(others) if others else math.nan
 
 

@@ -1,5 +1,5 @@
-"""SIGTERM stops ``scripts/assumption_study.py`` and its worker processes, and ``--resume``
-reuses the branches finished by then. Before the script handled signals (casrotor.interrupts
+"""SIGTERM stops ``scripts/assumption_study.py`` and its worker processes, and the branches
+finished by then are on disk, whole, for ``--resume``. Before the script handled signals (casrotor.interrupts
 through the sweep executor), a SIGTERM to it left its workers solving: the session that ran the
 elastic study had to kill them by hand. Real subprocesses; the helpers are those of the sweep's
 interrupt tests."""
@@ -62,7 +62,8 @@ def test_sigterm_stops_the_study_and_its_workers_and_resume_reuses_the_finished(
     assert not alive, f"worker processes still running: {alive}"
     kept = sorted(tasks.iterdir())
     assert kept and all(json.loads(p.read_text())["rows"] for p in kept)  # every file whole
-    # --resume --judge-only reads exactly the finished branches back and solves nothing
+    # what --resume reuses: --judge-only reads exactly the finished branches back (and solves
+    # nothing; that a resumed run then solves only the rest is not run here, for time)
     done = subprocess.run([sys.executable, str(SCRIPT), "--out", str(out), "--judge-only"] + ARGS,
                           cwd=tmp_path, capture_output=True, text=True, timeout=600)
     assert done.returncode == 0, done.stderr

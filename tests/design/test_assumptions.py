@@ -167,18 +167,21 @@ def test_statement_the_model_leaves_unjudgeable_on_every_rotor_is_told_apart_fro
     """SYNTHETIC verdicts: statement "13" has its branches on every rotor but too few unambiguous
     points in its window (a split lag pair, say) on each; "9" has them on the nominal rotor only
     and is not computed on a variant that lacks the branch; "2" lacks its branch everywhere; "4"
-    is judged on one variant, so a judged verdict wins over the others' gaps."""
+    is judged on one variant, so a judged verdict wins over the others' gaps; "24" fails on a
+    window the coarse grid leaves short on a variant, which is no property of the model."""
     few = "flt-G0/linear/theta0=3: too few converged, unambiguous points in mu 0.4..0.55"
     absent = "flt-G0/linear/theta0=3 not computed"
+    grid = "rigid-flap-lag/quasisteady/theta0=0: the mu grid has 1 point(s) in mu 0.25..0.4, the criterion needs two"
     verdicts = {"nominal": {"13": ("not computed", few), "9": ("not computed", few), "2": ("not computed", absent),
-                            "4": ("not computed", few)},
+                            "4": ("not computed", few), "24": ("not computed", few)},
                 "oat_a": {"13": ("not computed", few), "9": ("not computed", absent), "2": ("not computed", absent),
-                          "4": ("agrees", "net +0.1")}}
+                          "4": ("agrees", "net +0.1"), "24": ("not computed", grid)}}
     rob = robustness(verdicts, {"oat_a": ("lock_number", 8.0)}, verdicts["nominal"], missing="not computed here")
     assert rob["13"]["verdict"] == f"not judgeable for any sampled rotor ({few})"
-    assert rob["9"]["verdict"].startswith("not judgeable for any sampled rotor")
+    assert rob["9"]["verdict"] == f"not judgeable on the nominal rotor ({few}); not solved on the variants"
     assert rob["2"]["verdict"] == "not computed here"
     assert rob["4"]["verdict"] == "agrees for all sampled rotors (where computed)"
+    assert rob["24"]["verdict"] == "not computed here"
 
 
 def test_bisection_brackets_a_known_threshold():

@@ -223,12 +223,22 @@ def test_rotor_split_lag_pair_marks_every_rotor_lag_mode_of_the_point():
             for mu, ms in modes.items() for name, d, f in ms]
     rows.append(base | {"mu": "0.5", "label": "rotor lag-2 progressing", "damping_per_s": "1.4",
                         "frequency_per_rev": "0.5000000000000004"})
+    # a locked pair of the lag-2 family alone (near 10 /rev) is no split of the first lag mode
+    rows += [base | {"mu": "0.4", "label": f"rotor lag-{n} progressing", "damping_per_s": "12.3",
+                     "frequency_per_rev": "10.0"} for n in (2, 3)]
     sets = rotor_curve_sets(rows)
     prog = sets["lag-1 progressing"][("flt-G0", "linear", 3.0)]
     reg = sets["lag-1 regressing"][("flt-G0", "linear", 3.0)]
     assert np.isnan(prog.partner[0]) and prog.partner[1] == 1.4   # its locked other half
     assert np.isnan(reg.partner[0]) and reg.partner[1] == 1.4     # named by proximity: marked too
     assert "lag-1 collective" in sets and np.isnan(sets["lag-1 collective"][("flt-G0", "linear", 3.0)].damping[1])
+    # the curve's own locked mode the more damped half: its partner is the other, less damped one
+    own = [dict(r) for r in rows]
+    for r in own:
+        if r["mu"] == "0.5" and r["label"] == "rotor lag-1 progressing":
+            r["damping_per_s"] = "2.0"
+    prog = rotor_curve_sets(own)["lag-1 progressing"][("flt-G0", "linear", 3.0)]
+    assert prog.damping[1] == 2.0 and prog.partner[1] == 1.4
 
 
 def test_shipped_dynamic_inflow_run_flags_rotor_splits_where_the_blade_splits():
@@ -248,9 +258,8 @@ def test_shipped_dynamic_inflow_run_flags_rotor_splits_where_the_blade_splits():
 def test_a_window_short_of_grid_points_is_told_apart_from_a_short_solution():
     """SYNTHETIC curve on the assumption study's coarse grid (0, 0.15, 0.3, 0.45, 0.55): the
     window 0.25..0.4 holds one grid point (a grid gap, its own message); 0.4..0.55 holds two, one
-    unconverged (the solution's gap, the message verdict_robustness.UNJUDGEABLE looks for)."""
-    from casrotor.design.verdict_robustness import UNJUDGEABLE
-    from casrotor.seed.statements.query import CurveQuery, NotComputed
+    unconverged (the solution's gap, query.SHORT_SOLUTION, which verdict_robustness looks for)."""
+    from casrotor.seed.statements.query import SHORT_SOLUTION, CurveQuery, NotComputed
     base = {"analysis": "flt-G0", "aero": "linear", "theta0_deg": "3.0", "label": "lag-1",
             "frequency_per_rev": "0.6", "accuracy_per_s": "", "tracking": "ok"}
     rows = [base | {"mu": mu, "damping_per_s": d, "converged": ok}
@@ -260,6 +269,6 @@ def test_a_window_short_of_grid_points_is_told_apart_from_a_short_solution():
     c = q.c("flt-G0", "linear", 3.0)
     with pytest.raises(NotComputed, match="the mu grid has 1 point"):
         q.window(c, 0.25, 0.4)
-    with pytest.raises(NotComputed, match=UNJUDGEABLE):
+    with pytest.raises(NotComputed, match=SHORT_SOLUTION):
         q.window(c, 0.4, 0.55)
     assert len(q.window(c, 0.0, 0.3)[0]) == 3

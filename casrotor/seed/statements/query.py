@@ -19,6 +19,13 @@ SIGNIFICANT = 0.1
 DATA_RANGE = {0.0: 0.40, 3.0: 0.35}  # the measured mu range of each collective (seed text)
 
 
+# The two texts of window()'s NotComputed, read by casrotor.design.verdict_robustness to tell a
+# model that leaves a window short (unconverged orbits, split lag pairs, tracking flags) from a
+# mu grid that is short there.
+SHORT_SOLUTION = "too few converged, unambiguous points"
+SHORT_GRID = "the mu grid has"
+
+
 class NotComputed(Exception):
     """A curve, or enough unambiguous points of it, that the statement needs is missing."""
 
@@ -63,12 +70,12 @@ class CurveQuery:
         itself has fewer than two points in the window)."""
         m = (c.mu >= lo - 1e-9) & (c.mu <= hi + 1e-9)
         if m.sum() < 2:  # a coarse grid (the assumption study's), not the solution, is short here
-            raise NotComputed(f"{c.analysis}/{c.aero}/theta0={c.theta0_deg:g}: the mu grid has {int(m.sum())} "
+            raise NotComputed(f"{c.analysis}/{c.aero}/theta0={c.theta0_deg:g}: {SHORT_GRID} {int(m.sum())} "
                               f"point(s) in mu {lo:g}..{hi:g}, the criterion needs two")
         ok = m & np.isfinite(c.damping)
         if ok.sum() < max(2, int(m.sum() * 0.75)):
-            raise NotComputed(f"{c.analysis}/{c.aero}/theta0={c.theta0_deg:g}: too few converged, unambiguous "
-                              f"points in mu {lo:g}..{hi:g}")
+            raise NotComputed(f"{c.analysis}/{c.aero}/theta0={c.theta0_deg:g}: {SHORT_SOLUTION} "
+                              f"in mu {lo:g}..{hi:g}")
         return c.mu[ok], c.damping[ok]
 
     def span(self, c, lo, hi) -> str:
