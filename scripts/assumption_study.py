@@ -77,6 +77,15 @@ ALL_ANALYSES = (RIGID,) + ELASTIC
 # rigid dynamic-stall curve alone (24 needs two points in mu 0.25..0.4), while statements 17-23
 # read the quasisteady curves of every analysis. The hinge offset, the lag
 # structural damping and the hinge sequence belong to the rigid blade only (the rigid study).
+# Gap points: the coarse grid leaves one point in windows that statements 24 (0.25..0.4, per
+# window trend words), 41 (0.25..0.35) and 42 (0.35..0.55) read, so they were "not computed" on
+# it. A gap task solves the branch again along GAP_PATH (the coarse grid's steps up to 0.4, the
+# new points between) and keeps only the GAP_MUS rows, which join the branch's coarse rows when
+# statements are judged. Stall metrics and tornado bars stay on ELASTIC_MUS, the grid every
+# variant has.
+GAP = "gap"
+GAP_MUS = (0.25, 0.35, 0.4)
+GAP_PATH = (0.0, 0.15, 0.25, 0.3, 0.35, 0.4)
 # The elastic joint sample: a Latin hypercube over the unknowns the elastic analyses see (the
 # stall shift too, so that a later stall-theory stage can reuse the same rotors). 4 rotors: one
 # rotor costs about 5 min with linear theory on one worker (the wall-time table of
@@ -105,6 +114,15 @@ ELASTIC_SCHEDULE = (
     # cannot show a flip that needs two unknowns to move together)
     ("linear", ALL_ANALYSES, (0.0, 3.0), (JOINT,)),
     ("dynamic-stall", ELASTIC, (0.0, 3.0), ("onera_set", "stall_angle_shift_deg", "lock_number")),
+    # gap points (GAP_MUS) of the branches statements 24, 41 and 42 read, a fifth element GAP
+    ("linear", ("flt-G1",), (3.0,), ("nominal", "lock_number", "cm0", "polar_gyration_per_chord", "cl0", "cd0"),
+     GAP),
+    ("quasisteady", ("flt-G1",), (3.0,), ("nominal", "stall_angle_shift_deg", "lock_number", "cm0",
+                                         "polar_gyration_per_chord", "cl0", "cd0"), GAP),
+    ("dynamic-stall", ("flt-G1",), (3.0,), ("nominal", "onera_set", "stall_angle_shift_deg", "lock_number"), GAP),
+    ("quasisteady", ALL_ANALYSES, (0.0,), ("nominal", "stall_angle_shift_deg", "lock_number", "cm0",
+                                          "polar_gyration_per_chord", "cl0", "cd0"), GAP),
+    ("dynamic-stall", ALL_ANALYSES, (0.0,), ("nominal", "onera_set", "stall_angle_shift_deg", "lock_number"), GAP),
 )
 # Unknowns that act on some theories only: the table deformation (stall-angle shift) reaches the
 # stall theories, the ONERA set dynamic stall; such a variant's other branches are the nominal
@@ -137,7 +155,10 @@ def elastic_plan(rotor):
     tasks in ELASTIC_SCHEDULE order (variant id, values, aero, theta0, mus, intervals, analysis)."""
     nominal = nominal_values(rotor)
     plan, seen, tasks, queued = [], set(), [], set()
-    for aero, analyses, collectives, names in ELASTIC_SCHEDULE:
+    for stage in ELASTIC_SCHEDULE:
+        aero, analyses, collectives, names = stage[:4]
+        gap = stage[4:5] == (GAP,)
+        mus, tag = (GAP_PATH, (GAP,)) if gap else (ELASTIC_MUS, ())
         for name in names:
             if name == "nominal":
                 variants = [("nominal", {}, None)]
@@ -153,9 +174,9 @@ def elastic_plan(rotor):
                     plan.append((vid, values, oat))
                 for analysis in analyses:
                     for th in collectives:
-                        if (vid, aero, th, analysis) not in queued:  # a later stage may repeat a branch
-                            queued.add((vid, aero, th, analysis))
-                            tasks.append((vid, values, aero, th, ELASTIC_MUS, ELASTIC_INTERVALS[aero], analysis))
+                        if (vid, aero, th, analysis, gap) not in queued:  # a later stage may repeat a branch
+                            queued.add((vid, aero, th, analysis, gap))
+                            tasks.append((vid, values, aero, th, mus, ELASTIC_INTERVALS[aero], analysis) + tag)
     return plan, tasks
 
 
@@ -184,16 +205,23 @@ def solve_task(task):
     budget = {"max_iter": ELASTIC_MAX_ITER.get(aero), "max_halvings": ELASTIC_HALVINGS} if len(task) > 6 else {}
     t0, c0 = time.perf_counter(), time.process_time()
     rows = branch_rows(make_variant(load_rotor(), values), aero, th, mus, intervals, analysis=analysis, **budget)
+    if task[7:8] == (GAP,):  # only the new points; the others are the coarse branch's
+        rows = [r for r in rows if _on_grid(r["mu"], GAP_MUS)]
     return vid, rows, time.perf_counter() - t0, time.process_time() - c0
 
 
-def _task_file(out, vid, aero, th, analysis=RIGID):
+def _on_grid(mu, grid) -> bool:
+    return any(abs(float(mu) - m) < 1e-9 for m in grid)
+
+
+def _task_file(out, vid, aero, th, analysis=RIGID, tag=""):
     mid = "" if analysis == RIGID else f"{analysis}__"
-    return os.path.join(out, "tasks", f"{vid}__{mid}{aero}__{th:g}.json".replace("/", "_"))
+    end = f"__{tag}" if tag else ""
+    return os.path.join(out, "tasks", f"{vid}__{mid}{aero}__{th:g}{end}.json".replace("/", "_"))
 
 
 def _task_path(out, t):
-    return _task_file(out, t[0], t[2], t[3], t[6] if len(t) > 6 else RIGID)
+    return _task_file(out, t[0], t[2], t[3], t[6] if len(t) > 6 else RIGID, t[7] if len(t) > 7 else "")
 
 
 def run_tasks(tasks, out, workers, resume, log, judge_only=False):
@@ -224,7 +252,7 @@ def run_tasks(tasks, out, workers, resume, log, judge_only=False):
             # written whole or not at all (a killed process leaves no truncated file for --resume)
             # (json.dumps, not casrotor.io.write_json: the rows keep the format --resume and the
             # earlier sessions' files share)
-            write_text(path, json.dumps({"task": [t[0], t[1], t[2], t[3]] + list(t[6:7]), "rows": r,
+            write_text(path, json.dumps({"task": [t[0], t[1], t[2], t[3]] + list(t[6:8]), "rows": r,
                                          "wall_time_s": wall, "cpu_time_s": cpu}))
         rows.setdefault(vid, []).extend(r)
         walls[os.path.basename(path)] = wall
@@ -421,13 +449,16 @@ def parse_args(argv):
     return ap.parse_args(argv)
 
 
-def write_variants(out, plan, rows, verdicts, rotor, names=RIGID_STUDY, analyses=(RIGID,)):
+def write_variants(out, plan, rows, verdicts, rotor, names=RIGID_STUDY, analyses=(RIGID,), grid=None):
+    """variants.csv: each variant's values, stall metrics (on ``grid`` only, when given: the grid
+    every variant has) and statement verdicts."""
     vrows = []
     for vid, values, _ in plan:
         full = dict(nominal_values(rotor)) | values
         rec = {"variant": vid} | {n: full[n] for n in names}
+        coarse = [r for r in rows.get(vid, []) if grid is None or _on_grid(r["mu"], grid)]
         for analysis in analyses:
-            rec |= stall_metrics(rows.get(vid, []), analysis)
+            rec |= stall_metrics(coarse, analysis)
         rec |= {f"s{sid}": v for sid, (v, _e) in verdicts[vid].items()}
         vrows.append(rec)
     write_csv(os.path.join(out, "variants.csv"), vrows, list(vrows[0]))
@@ -461,8 +492,9 @@ def wall_table(walls):
     """{"<analysis> <theory> theta0=<th>": {n, mean, min, max} [s]} from {task file: wall time}."""
     groups = {}
     for name, wall in walls.items():
-        parts = name[:-5].split("__")[1:]  # [analysis,] aero, theta0
-        key = " ".join(([RIGID] if len(parts) == 2 else []) + parts[:-1]) + f" theta0={parts[-1]}"
+        stem, gap = (name[:-5][: -len(GAP) - 2], f" {GAP}") if name[:-5].endswith(f"__{GAP}") else (name[:-5], "")
+        parts = stem.split("__")[1:]  # [analysis,] aero, theta0
+        key = " ".join(([RIGID] if len(parts) == 2 else []) + parts[:-1]) + f" theta0={parts[-1]}{gap}"
         groups.setdefault(key, []).append(float(wall))
     return {k: {"n": len(v), "mean": float(np.mean(v)), "min": float(np.min(v)), "max": float(np.max(v))}
             for k, v in sorted(groups.items())}
@@ -532,7 +564,8 @@ def study(args):
         for aero in aeros:
             for d in filter(None, (args.out, args.figures_dir)):
                 tornado_plot(trows, aero, os.path.join(d, tornado_name(analysis, aero)), analysis, tmus)
-    write_variants(args.out, plan, judged, verdicts, rotor, names, analyses if args.elastic else (RIGID,))
+    write_variants(args.out, plan, judged, verdicts, rotor, names, analyses if args.elastic else (RIGID,),
+                   ELASTIC_MUS if args.elastic else None)
     write_robustness(args.out, rob, verdicts)
     if args.judge_only and not args.bisect:
         write_csv(os.path.join(args.out, "flips.csv"), [], ["statement", "unknown", "nominal_side", "flipped_side"])

@@ -263,9 +263,11 @@ def test_elastic_schedule_solves_each_unknown_only_where_it_acts(rotor):
     ids = [p[0] for p in plan]
     assert len(ids) == len(set(ids)) and ids[0] == "nominal"
     assert {p[2][0] for p in plan if p[2]} <= set(study.ELASTIC_UNKNOWNS)
-    keys = [(t[0], t[6], t[2], t[3]) for t in tasks]
-    assert len(keys) == len(set(keys))  # no branch solved twice
-    for vid, values, aero, th, mus, intervals, analysis in tasks:
+    keys = [(t[0], t[6], t[2], t[3]) for t in tasks if t[7:8] != (study.GAP,)]
+    gap_keys = [(t[0], t[6], t[2], t[3]) for t in tasks if t[7:8] == (study.GAP,)]
+    assert len(keys) == len(set(keys)) and len(gap_keys) == len(set(gap_keys))  # no branch solved twice
+    assert set(gap_keys) <= set(keys)  # a gap task adds points to a branch the study solves
+    for vid, values, aero, th, mus, intervals, analysis, *_tag in tasks:
         assert analysis in ANALYSIS_BY_KEY and intervals == study.ELASTIC_INTERVALS[aero]
         # the table shift and the ONERA set do not enter linear theory; the ONERA set only
         # dynamic stall; dynamic stall only the unknowns that act on it
@@ -343,3 +345,31 @@ def test_partial_variants_borrow_only_the_branches_their_unknown_cannot_change()
     assert key(out["oat_onera_set=x"]) == [("flt-G1", "linear"), ("flt-G1", "quasisteady"),
                                            ("rigid-flap-lag", "dynamic-stall")]
     assert out["oat_cm0=0"] == rows["oat_cm0=0"]  # C_m0 acts on every theory: nothing borrowed
+
+
+def test_gap_task_adds_only_the_window_points_to_the_coarse_branch(rotor):
+    """A gap task (rigid blade, linear theory, a coarse 10 x 4 mesh for speed) solves the path
+    GAP_PATH and keeps only the GAP_MUS rows; joined with the coarse grid's rows, the window
+    0.25..0.4 that the coarse grid alone leaves with one point can be judged. Its file is not the
+    coarse branch's, and the schedule has gap tasks for the branches statements 24, 41, 42 read."""
+    from casrotor.seed.curves import curves_from_rows
+    from casrotor.seed.statements.query import CurveQuery, NotComputed
+    study = _study_script()
+    task = ("nominal", {}, "linear", 3.0, study.GAP_PATH, 10, "rigid-flap-lag", study.GAP)
+    _vid, rows, _wall, _cpu = study.solve_task(task)
+    assert {r["mu"] for r in rows} == set(study.GAP_MUS)
+    coarse = branch_rows(make_variant(rotor, {}), "linear", 3.0, study.ELASTIC_MUS, intervals=10,
+                         analysis="rigid-flap-lag", max_iter=30, max_halvings=1)
+    key = ("rigid-flap-lag", "linear", 3.0)
+    with pytest.raises(NotComputed, match="the mu grid has 1 point"):
+        CurveQuery(curves_from_rows(coarse)).window(curves_from_rows(coarse)[key], 0.25, 0.4)
+    joined = curves_from_rows(coarse + rows)[key]
+    mu, _ = CurveQuery({key: joined}).window(joined, 0.25, 0.4)
+    assert list(mu) == [0.25, 0.3, 0.35, 0.4]
+    assert study._task_path("o", task) != study._task_path("o", task[:7])
+    plan, tasks = study.elastic_plan(rotor)
+    gaps = {(t[0], t[6], t[2], t[3]) for t in tasks if t[7:8] == (study.GAP,)}
+    assert {("nominal", "flt-G1", "linear", 3.0), ("nominal", "flt-G1", "quasisteady", 3.0),
+            ("nominal", "flt-G1", "dynamic-stall", 3.0)} <= gaps
+    assert all(("nominal", a, aero, 0.0) in gaps for a in study.ALL_ANALYSES
+               for aero in ("quasisteady", "dynamic-stall"))
