@@ -113,19 +113,19 @@ ELASTIC_SCHEDULE = (
     # a joint sample of the elastic unknowns with linear theory (the one-at-a-time ends above
     # cannot show a flip that needs two unknowns to move together)
     ("linear", ALL_ANALYSES, (0.0, 3.0), (JOINT,)),
-    # gap points (GAP_MUS, a fifth element GAP) of the nominal rotor's stall branches and of the
-    # one linear branch a gap statement reads: with them the nominal verdicts on the coarse grid
+    # gap points (GAP_MUS, a fifth element GAP) of the nominal rotor's branches (the linear ones
+    # too: statements 32, 33, 39, 40 compare linear with stall theory in such windows): with them the nominal verdicts on the coarse grid
     # can be set beside docs/correlation.md's (windows that end or start at 0.25, 0.35 or 0.4
     # hold too few coarse points: statements 24, 25, 30, 32, 41, 42, 46 among them)
     ("dynamic-stall", ALL_ANALYSES, (0.0, 3.0), ("nominal",), GAP),
     ("quasisteady", ALL_ANALYSES, (0.0, 3.0), ("nominal",), GAP),
-    ("linear", ("flt-G1",), (3.0,), ("nominal",), GAP),
+    ("linear", ALL_ANALYSES, (0.0, 3.0), ("nominal",), GAP),
     ("dynamic-stall", ELASTIC, (0.0, 3.0), ("onera_set", "stall_angle_shift_deg", "lock_number")),
     # then the gap points of the variants, dynamic stall first
     ("dynamic-stall", ALL_ANALYSES, (0.0, 3.0), ("onera_set", "stall_angle_shift_deg", "lock_number"), GAP),
     ("quasisteady", ALL_ANALYSES, (0.0, 3.0), ("stall_angle_shift_deg", "lock_number", "cm0",
                                                "polar_gyration_per_chord", "cl0", "cd0"), GAP),
-    ("linear", ("flt-G1",), (3.0,), ("lock_number", "cm0", "polar_gyration_per_chord", "cl0", "cd0"), GAP),
+    ("linear", ALL_ANALYSES, (0.0, 3.0), ("lock_number", "cm0", "polar_gyration_per_chord", "cl0", "cd0"), GAP),
 )
 # Unknowns that act on some theories only: the table deformation (stall-angle shift) reaches the
 # stall theories, the ONERA set dynamic stall; such a variant's other branches are the nominal
