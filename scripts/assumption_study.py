@@ -503,12 +503,27 @@ def wall_table(walls):
             for k, v in sorted(groups.items())}
 
 
-def write_robustness(out, rob, verdicts):
+def write_robustness(out, rob, verdicts, name="robustness.csv"):
     rrows = [{"statement": sid, "nominal": verdicts["nominal"][sid][0], "robustness": r["verdict"],
               "counts": "; ".join(f"{k}: {n}" for k, n in sorted(r["counts"].items())),
               "flips": "; ".join(f"{u}={val:g}" if not isinstance(val, str) else f"{u}={val}"
                                  for u, val, _ in r["flips"])} for sid, r in rob.items()]
-    write_csv(os.path.join(out, "robustness.csv"), rrows, list(rrows[0]))
+    write_csv(os.path.join(out, name), rrows, list(rrows[0]))
+
+
+def write_gap_robustness(out, rows, plan, oat, missing):
+    """robustness_gap.csv: the verdicts on the coarse grid plus the gap points (GAP_MUS), over
+    the rotors that have gap points (the nominal rotor first; a variant once its gap stages
+    ran), beside robustness.csv's coarse-grid verdicts over every rotor. With the gap points
+    the nominal verdicts can be set beside docs/correlation.md's 0.05-grid ones."""
+    with_gap = {vid for vid, rs in rows.items() if any(_on_grid(r["mu"], GAP_MUS) for r in rs)}
+    if "nominal" not in with_gap:
+        return
+    sub = [p for p in plan if p[0] in with_gap]
+    judged = with_nominal_branches({vid: rows[vid] for vid in with_gap}, sub)
+    verdicts = {vid: judge(judged[vid]) for vid, _, _ in sub}
+    rob = robustness(verdicts, {v: o for v, o in oat.items() if v in with_gap}, verdicts["nominal"], missing)
+    write_robustness(out, rob, verdicts, "robustness_gap.csv")
 
 
 def main(argv=None):
@@ -555,7 +570,11 @@ def study(args):
     rows, walls, cpus = run_tasks(tasks, args.out, args.workers, args.resume, log, args.judge_only)
     t_branches = time.perf_counter() - t_start
     plan = [p for p in plan if p[0] in rows]  # --judge-only: variants with at least one branch
-    judged = with_nominal_branches(rows, plan) if args.elastic else rows
+    if args.elastic:  # robustness on the coarse grid every variant has; gap points apart below
+        coarse = {vid: [r for r in rs if _on_grid(r["mu"], ELASTIC_MUS)] for vid, rs in rows.items()}
+        judged = with_nominal_branches(coarse, plan)
+    else:
+        judged = rows
     verdicts = {vid: judge(judged[vid]) for vid, _, _ in plan}
     oat = {vid: o for vid, _, o in plan if o is not None}
     rob = robustness(verdicts, oat, verdicts["nominal"], missing)
@@ -570,6 +589,8 @@ def study(args):
     write_variants(args.out, plan, judged, verdicts, rotor, names, analyses if args.elastic else (RIGID,),
                    ELASTIC_MUS if args.elastic else None)
     write_robustness(args.out, rob, verdicts)
+    if args.elastic:
+        write_gap_robustness(args.out, rows, plan, oat, missing)
     if args.judge_only and not args.bisect:
         write_csv(os.path.join(args.out, "flips.csv"), [], ["statement", "unknown", "nominal_side", "flipped_side"])
     else:

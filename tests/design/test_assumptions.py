@@ -373,3 +373,23 @@ def test_gap_task_adds_only_the_window_points_to_the_coarse_branch(rotor):
             ("nominal", "flt-G1", "dynamic-stall", 3.0)} <= gaps
     assert all(("nominal", a, aero, 0.0) in gaps for a in study.ALL_ANALYSES
                for aero in ("quasisteady", "dynamic-stall"))
+
+
+def test_gap_robustness_is_written_only_over_rotors_with_gap_points(tmp_path):
+    """SYNTHETIC rows: robustness_gap.csv appears once the nominal rotor has gap points, and
+    counts only the rotors that have them (the variant without is left out, not 'not computed')."""
+    import csv
+    study = _study_script()
+    base = {"analysis": "rigid-flap-lag", "aero": "linear", "theta0_deg": 3.0, "label": "lag-1",
+            "frequency_per_rev": 0.6, "accuracy_per_s": "", "tracking": "ok", "converged": True}
+    coarse = [base | {"mu": mu, "damping_per_s": 0.1 + mu} for mu in study.ELASTIC_MUS]
+    plan = [("nominal", {}, None), ("oat_cl0=0.1", {"cl0": 0.1}, ("cl0", 0.1))]
+    study.write_gap_robustness(str(tmp_path), {"nominal": coarse, "oat_cl0=0.1": coarse}, plan,
+                               {"oat_cl0=0.1": ("cl0", 0.1)}, "not computed here")
+    assert not (tmp_path / "robustness_gap.csv").exists()
+    gap = [base | {"mu": mu, "damping_per_s": 0.1 + mu} for mu in study.GAP_MUS]
+    study.write_gap_robustness(str(tmp_path), {"nominal": coarse + gap, "oat_cl0=0.1": coarse}, plan,
+                               {"oat_cl0=0.1": ("cl0", 0.1)}, "not computed here")
+    with open(tmp_path / "robustness_gap.csv", newline="") as fh:
+        rows = {r["statement"]: r for r in csv.DictReader(fh)}
+    assert rows["11"]["counts"] in ("agrees: 1", "differs: 1")   # the nominal rotor alone
