@@ -30,16 +30,21 @@ def _texts():
 def robustness_table(out, judged_only=False):
     """The robustness table; judged_only: without the rows no rotor of the study computed (the
     table of docs/assumptions.md)."""
+    import os
     texts = _texts()
-    lines = ["| # | Fig. | seed statement | verdict (nominal) | over the sampled rotors | verdict counts | one-at-a-time ends that flip it |",
-             "|---|---|---|---|---|---|---|"]
+    gap_path = f"{out}/robustness_gap.csv"
+    gap = {r["statement"]: r for r in read_csv(gap_path)} if os.path.isfile(gap_path) else None
+    extra = " nominal with the gap points |" if gap else ""
+    lines = ["| # | Fig. | seed statement | verdict (nominal) | over the sampled rotors | verdict counts | "
+             "one-at-a-time ends that flip it |" + extra, "|---|---|---|---|---|---|---|" + ("---|" if gap else "")]
     for r in read_csv(f"{out}/robustness.csv"):
         if judged_only and (r["robustness"].startswith("not computed") or r["robustness"] in
                             ("needs test data", "mechanism, not checked")):
             continue
         fig, text = texts[r["statement"]]
+        cell = f" {gap[r['statement']]['nominal']} |" if gap else ""
         lines.append(f"| {r['statement']} | {fig} | {text} | {r['nominal']} | **{r['robustness']}** | "
-                     f"{r['counts']} | {r['flips']} |")
+                     f"{r['counts']} | {r['flips']} |" + cell)
     return "\n".join(lines) + "\n"
 
 
