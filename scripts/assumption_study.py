@@ -153,12 +153,42 @@ def _vid(name, end):
     return f"oat_{name}={end:g}" if not isinstance(end, str) else f"oat_{name}={end}"
 
 
-def elastic_plan(rotor):
+def parse_stages(text):
+    """Stage numbers (1-based, ELASTIC_SCHEDULE order) from "3,1,12-14"; the order given is the
+    order solved. Bad input raises CasrotorError naming the entry."""
+    stages = []
+    for item in filter(None, (t.strip() for t in text.split(","))):
+        lo, _, hi = item.partition("-")
+        try:
+            numbers = range(int(lo), int(hi or lo) + 1)
+        except ValueError:
+            raise CasrotorError(f"--stages: {item!r} is not a stage number or range (e.g. 3,1,12-14)") from None
+        for n in numbers:
+            if not 1 <= n <= len(ELASTIC_SCHEDULE):
+                raise CasrotorError(f"--stages: stage {n} does not exist (1..{len(ELASTIC_SCHEDULE)}; --list-stages)")
+            if n not in stages:
+                stages.append(n)
+    if not stages:
+        raise CasrotorError("--stages: no stage named")
+    return stages
+
+
+def stage_label(stage):
+    """One line naming an ELASTIC_SCHEDULE stage: theory, analyses, collectives, variants, gap."""
+    aero, analyses, collectives, names = stage[:4]
+    where = "all five" if tuple(analyses) == ALL_ANALYSES else ("the elastic four" if tuple(analyses) == ELASTIC
+                                                                 else ", ".join(analyses))
+    return (f"{aero}; {where}; theta0 {', '.join(f'{t:g}' for t in collectives)}; {', '.join(names)}"
+            + ("; gap points" if stage[4:5] == (GAP,) else ""))
+
+
+def elastic_plan(rotor, stages=None):
     """(plan, tasks) of the elastic study: plan [(variant id, values, (unknown, value) or None)],
-    tasks in ELASTIC_SCHEDULE order (variant id, values, aero, theta0, mus, intervals, analysis)."""
+    tasks in ELASTIC_SCHEDULE order, or in the order of ``stages`` (1-based stage numbers) when
+    given, each (variant id, values, aero, theta0, mus, intervals, analysis[, GAP])."""
     nominal = nominal_values(rotor)
     plan, seen, tasks, queued = [], set(), [], set()
-    for stage in ELASTIC_SCHEDULE:
+    for stage in (ELASTIC_SCHEDULE[n - 1] for n in stages) if stages else ELASTIC_SCHEDULE:
         aero, analyses, collectives, names = stage[:4]
         gap = stage[4:5] == (GAP,)
         mus, tag = (GAP_PATH, (GAP,)) if gap else (ELASTIC_MUS, ())
@@ -449,6 +479,11 @@ def parse_args(argv):
                     help="comma-separated statement ids whose flips are bisected (default: the first --max-flips)")
     ap.add_argument("--bisect", action="store_true",
                     help="with --judge-only: still bisect the flips found (this solves branches)")
+    ap.add_argument("--stages", default="",
+                    help="with --elastic: solve only these stages, in this order (e.g. 1,3,10,12-14); "
+                         "--judge-only still judges every branch on disk")
+    ap.add_argument("--list-stages", action="store_true",
+                    help="print the elastic schedule's stages with their branch counts and exit")
     return ap.parse_args(argv)
 
 
@@ -551,6 +586,14 @@ def study(args):
         replot(args.out, args.figures_dir)
         return 0
     from casrotor.rotor import load_rotor
+    stages = parse_stages(args.stages) if args.stages else None
+    if stages and not args.elastic:
+        raise CasrotorError("--stages selects stages of the elastic schedule: give --elastic too")
+    if args.list_stages:
+        rotor = load_rotor()
+        for n, stage in enumerate(ELASTIC_SCHEDULE, 1):
+            print(f"{n:2d}  {len(elastic_plan(rotor, [n])[1]):3d} branches  {stage_label(stage)}")
+        return 0
     t_start = time.perf_counter()
     log = lambda msg: print(msg, file=sys.stderr, flush=True)  # noqa: E731
     os.makedirs(os.path.join(args.out, "tasks"), exist_ok=True)
@@ -563,7 +606,7 @@ def study(args):
     analyses, names, missing = (RIGID,), RIGID_STUDY, "not computed on the rigid blade"
     tmus = [m for m in TORNADO_MUS if m in mus]
     if args.elastic:
-        plan, tasks = elastic_plan(rotor)
+        plan, tasks = elastic_plan(rotor, None if args.judge_only else stages)
         mus, aeros = ELASTIC_MUS, sorted({t[2] for t in tasks})
         analyses, names, missing = ALL_ANALYSES, ELASTIC_UNKNOWNS, "not computed in this study"
         tmus = [m for m in ELASTIC_MUS if m != 0.15]  # nearest to 0, 0.25, 0.4, 0.55
