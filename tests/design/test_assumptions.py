@@ -393,3 +393,24 @@ def test_gap_robustness_is_written_only_over_rotors_with_gap_points(tmp_path):
     with open(tmp_path / "robustness_gap.csv", newline="") as fh:
         rows = {r["statement"]: r for r in csv.DictReader(fh)}
     assert rows["11"]["counts"] in ("agrees: 1", "differs: 1")   # the nominal rotor alone
+
+
+def test_elastic_stages_select_and_order_the_schedule(rotor):
+    """--stages: the tasks of the named stages in the order given, each branch once; the
+    default is the whole schedule; bad stage names are a clear error."""
+    from casrotor.errors import CasrotorError
+    study = _study_script()
+    assert study.parse_stages("10, 1,12-13,1") == [10, 1, 12, 13]
+    for bad, match in (("x", "not a stage number"), ("0", "does not exist"), ("99", "does not exist"), (",", "no stage")):
+        with pytest.raises(CasrotorError, match=match):
+            study.parse_stages(bad)
+    _plan, everything = study.elastic_plan(rotor)
+    _plan, picked = study.elastic_plan(rotor, [10, 1])
+    ds = [t for t in picked if t[2] == "dynamic-stall"]
+    assert ds and picked[: len(ds)] == ds  # stage 10 first
+    assert {t[6] for t in ds} == set(study.ELASTIC) and {t[0] for t in ds} == {"nominal"}
+    assert all(t[2] == "linear" for t in picked[len(ds):])
+    keys = lambda ts: [(t[0], t[2], t[3], t[6], t[7:]) for t in ts]  # noqa: E731
+    assert set(keys(picked)) < set(keys(everything)) and len(keys(picked)) == len(set(keys(picked)))
+    _plan, all_reordered = study.elastic_plan(rotor, list(range(len(study.ELASTIC_SCHEDULE), 0, -1)))
+    assert sorted(keys(all_reordered)) == sorted(keys(everything))
