@@ -4,6 +4,11 @@ one-at-a-time stall metrics (hypothesis 1) and the flip thresholds.
 
     python scripts/assumption_report.py assumption_study [assumption_h2/h2.json] > /tmp/tables.md
     python scripts/assumption_report.py --elastic assumption_elastic > /tmp/elastic.md
+    python scripts/assumption_report.py --update-correlation [docs/correlation.md]
+
+--update-correlation rewrites the column "over the rotor's unknowns" of the statement table in
+docs/correlation.md from the robustness CSVs shipped in docs/figures (a link to
+docs/assumptions.md on every row).
 
 --elastic (an output folder of ``assumption_study.py --elastic``): the robustness table, the
 stall metrics of the rigid blade and flt-G1, the verdict changes per variant and the wall time
@@ -12,6 +17,7 @@ per branch.
 
 from __future__ import annotations
 
+import re
 import sys
 
 from casrotor.design.assumptions import ranges_markdown
@@ -139,8 +145,93 @@ def h2_table(path):
     return "\n".join(lines) + "\n"
 
 
+# The column of docs/correlation.md's statement table that links each row to its robustness
+# verdict in docs/assumptions.md; the shipped CSVs it is built from (docs/figures).
+ROBUSTNESS_HEADER = "over the rotor's unknowns"
+ROBUSTNESS_ANCHOR = "assumptions.md#the-robustness-table-every-statement"
+SHIPPED = {"rigid": "docs/figures/assumptions_robustness.csv",
+           "elastic": "docs/figures/assumptions_elastic_robustness.csv",
+           "gap": "docs/figures/assumptions_elastic_robustness_gap.csv"}
+
+
+def _short(row):
+    """A robustness.csv row as a short cell: the verdict word and, for "depends", the ends that
+    flip it; the number of rotors it was judged on."""
+    word = row["robustness"]
+    judged = sum(int(c.split(": ")[1]) for c in row["counts"].split("; ")
+                 if c.split(": ")[0] in ("agrees", "differs"))
+    if word.startswith("depends on"):
+        return f"depends: {row['flips'].replace('; ', ', ')} ({judged} rotors)"
+    if word.startswith(("agrees for all", "differs for all")):
+        return f"{word.split(' for all')[0]} for all {judged} rotors"
+    if word.startswith("not judgeable"):
+        return "not judgeable for any rotor (lag mode ambiguous in the window)"
+    return word
+
+
+def robustness_cells(rigid_csv, elastic_csv, gap_csv=None):
+    """{statement id: cell} of the correlation column: the elastic study's verdict over every
+    rotor with the gap points where robustness_gap.csv judged the statement on as many rotors as
+    the coarse grid did (the finer windows, docs/assumptions.md), else the coarse-grid one, else
+    the rigid study's (19 rotors, the rigid blade's own unknowns); statements both studies judged
+    carry both."""
+    import os
+    rigid = {r["statement"]: r for r in read_csv(rigid_csv)}
+    elastic = {r["statement"]: r for r in read_csv(elastic_csv)}
+    gap = {r["statement"]: r for r in read_csv(gap_csv)} if gap_csv and os.path.isfile(gap_csv) else {}
+    judged = lambda r: r is not None and r["robustness"].startswith(("agrees", "differs", "depends", "not judgeable"))  # noqa: E731
+    cells = {}
+    for sid in elastic:
+        e, g, r = elastic[sid], gap.get(sid), rigid.get(sid)
+        if judged(g) and (not judged(e) or _rotors(g) >= _rotors(e)):
+            cell = f"{_short(g)}, gap grid"
+        elif judged(e):
+            cell = f"{_short(e)}, coarse grid"
+        else:
+            cell = None
+        if judged(r) and r["robustness"].startswith(("agrees", "differs", "depends")):
+            cell = (cell + "; " if cell else "") + f"rigid study: {_short(r)}"
+        cells[sid] = f"{cell or _short(e)} ([why]({ROBUSTNESS_ANCHOR}))"
+    return cells
+
+
+def _rotors(row):
+    return sum(int(c.split(": ")[1]) for c in row["counts"].split("; ") if c)
+
+
+def _cells(line):
+    """The cells of one markdown table row (escaped pipes "\\|" stay inside their cell)."""
+    return [c.strip() for c in re.split(r"(?<!\\)\|", line.strip())[1:-1]]
+
+
+def update_correlation(path, cells):
+    """Rewrite the ROBUSTNESS_HEADER column of the statement table in ``path`` (added as the last
+    column if absent) from ``cells`` ({statement id: text}); returns the new text."""
+    lines = open(path).read().split("\n")
+    start = next(i for i, ln in enumerate(lines) if ln.startswith("| # | Fig. | seed statement | casrotor |"))
+    head = _cells(lines[start])
+    if ROBUSTNESS_HEADER not in head:
+        head.append(ROBUSTNESS_HEADER)
+        lines[start] = "| " + " | ".join(head) + " |"
+        lines[start + 1] = "|" + "---|" * len(head)
+    col = head.index(ROBUSTNESS_HEADER)
+    i = start + 2
+    while i < len(lines) and lines[i].startswith("| "):
+        row = _cells(lines[i])
+        row += [""] * (len(head) - len(row))
+        row[col] = cells.get(row[0], "")
+        lines[i] = "| " + " | ".join(row) + " |"
+        i += 1
+    return "\n".join(lines)
+
+
 def main(argv=None):
     args = sys.argv[1:] if argv is None else argv
+    if args and args[0] == "--update-correlation":  # docs/correlation.md from the shipped CSVs
+        path = args[1] if len(args) > 1 else "docs/correlation.md"
+        text = update_correlation(path, robustness_cells(SHIPPED["rigid"], SHIPPED["elastic"], SHIPPED["gap"]))
+        open(path, "w").write(text)
+        return 0
     if args and args[0] == "--elastic":
         out = args[1]
         print("## Robustness (elastic study)\n\n" + robustness_table(out))
