@@ -350,6 +350,23 @@ def tornado_rows(rows, plan, nominal_rows, exact, aeros, mus, analyses=(RIGID,))
     return out
 
 
+def elastic_tornado_mus(rows, plan):
+    """The mu of the elastic study's tornado panels: the issue's TORNADO_MUS (0, 0.25, 0.4, 0.55)
+    once every one-at-a-time variant's branches of the five analyses carry the gap points there
+    (GAP_MUS, the gap stages), else the coarse grid's nearest (0, 0.3, 0.45, 0.55)."""
+    def has(rs, key, mu):
+        return any((r["analysis"], r["aero"], float(r["theta0_deg"])) == key and abs(float(r["mu"]) - mu) < 1e-9
+                   for r in rs)
+    for vid, _values, oat in plan:
+        if oat is None:
+            continue
+        rs = rows.get(vid, [])
+        for key in {(r["analysis"], r["aero"], float(r["theta0_deg"])) for r in rs if r["analysis"] in ALL_ANALYSES}:
+            if not (has(rs, key, 0.25) and has(rs, key, 0.4)):
+                return [m for m in ELASTIC_MUS if m != 0.15]
+    return list(TORNADO_MUS)
+
+
 def _flagged(rows, analysis, aero, th, mu):
     """True if the continuation flagged its lag-mode tracking at this point (a mode switch or
     split pair: a bar there is not a sensitivity)."""
@@ -609,8 +626,9 @@ def study(args):
         plan, tasks = elastic_plan(rotor, None if args.judge_only else stages)
         mus, aeros = ELASTIC_MUS, sorted({t[2] for t in tasks})
         analyses, names, missing = ALL_ANALYSES, ELASTIC_UNKNOWNS, "not computed in this study"
-        tmus = [m for m in ELASTIC_MUS if m != 0.15]  # nearest to 0, 0.25, 0.4, 0.55
     rows, walls, cpus = run_tasks(tasks, args.out, args.workers, args.resume, log, args.judge_only)
+    if args.elastic:
+        tmus = elastic_tornado_mus(rows, plan)
     t_branches = time.perf_counter() - t_start
     plan = [p for p in plan if p[0] in rows]  # --judge-only: variants with at least one branch
     if args.elastic:  # robustness on the coarse grid every variant has; gap points apart below

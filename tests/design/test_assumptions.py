@@ -414,3 +414,19 @@ def test_elastic_stages_select_and_order_the_schedule(rotor):
     assert set(keys(picked)) < set(keys(everything)) and len(keys(picked)) == len(set(keys(picked)))
     _plan, all_reordered = study.elastic_plan(rotor, list(range(len(study.ELASTIC_SCHEDULE), 0, -1)))
     assert sorted(keys(all_reordered)) == sorted(keys(everything))
+
+
+def test_elastic_tornado_panels_at_the_issue_mu_once_every_variant_has_its_gap_points():
+    study = _study_script()
+
+    def rows(mus):
+        return [{"analysis": "flt-G1", "aero": "linear", "theta0_deg": 0.0, "mu": m} for m in mus]
+    plan = [("nominal", {}, None), ("oat_cm0=0", {"cm0": 0.0}, ("cm0", 0.0))]
+    coarse = list(study.ELASTIC_MUS)
+    assert study.elastic_tornado_mus({"nominal": rows(coarse), "oat_cm0=0": rows(coarse)}, plan) == [0.0, 0.3, 0.45, 0.55]
+    with_gap = coarse + list(study.GAP_MUS)
+    assert study.elastic_tornado_mus({"nominal": rows(with_gap), "oat_cm0=0": rows(with_gap)}, plan) == list(
+        study.TORNADO_MUS)
+    # one branch of the variant without its gap points: back to the coarse grid
+    partial = rows(with_gap) + [dict(r, aero="quasisteady") for r in rows(coarse)]
+    assert study.elastic_tornado_mus({"nominal": rows(with_gap), "oat_cm0=0": partial}, plan) == [0.0, 0.3, 0.45, 0.55]
