@@ -504,9 +504,11 @@ def parse_args(argv):
     return ap.parse_args(argv)
 
 
-def write_variants(out, plan, rows, verdicts, rotor, names=RIGID_STUDY, analyses=(RIGID,), grid=None):
+def write_variants(out, plan, rows, verdicts, rotor, names=RIGID_STUDY, analyses=(RIGID,), grid=None, fine_rows=None):
     """variants.csv: each variant's values, stall metrics (on ``grid`` only, when given: the grid
-    every variant has) and statement verdicts."""
+    every variant has; with ``fine_rows`` also "gap_"-prefixed metrics on the grid with the gap
+    points, for the collectives whose quasisteady branch has them, NaN elsewhere) and statement
+    verdicts."""
     vrows = []
     for vid, values, _ in plan:
         full = dict(nominal_values(rotor)) | values
@@ -514,6 +516,13 @@ def write_variants(out, plan, rows, verdicts, rotor, names=RIGID_STUDY, analyses
         coarse = [r for r in rows.get(vid, []) if grid is None or _on_grid(r["mu"], grid)]
         for analysis in analyses:
             rec |= stall_metrics(coarse, analysis)
+        if fine_rows is not None:  # the same metrics with the gap points, where the variant has them
+            fine = fine_rows.get(vid, [])
+            for analysis in analyses:
+                have = {float(r["theta0_deg"]) for r in fine if r["analysis"] == analysis and r["aero"] == "quasisteady"
+                        and _on_grid(r["mu"], GAP_MUS)}
+                rec |= {f"gap_{k}": (v if float(k.rsplit("_", 1)[1]) in have else math.nan)
+                        for k, v in stall_metrics(fine, analysis).items()}
         rec |= {f"s{sid}": v for sid, (v, _e) in verdicts[vid].items()}
         vrows.append(rec)
     write_csv(os.path.join(out, "variants.csv"), vrows, list(vrows[0]))
@@ -648,7 +657,7 @@ def study(args):
             for d in filter(None, (args.out, args.figures_dir)):
                 tornado_plot(trows, aero, os.path.join(d, tornado_name(analysis, aero)), analysis, tmus)
     write_variants(args.out, plan, judged, verdicts, rotor, names, analyses if args.elastic else (RIGID,),
-                   ELASTIC_MUS if args.elastic else None)
+                   ELASTIC_MUS if args.elastic else None, with_nominal_branches(rows, plan) if args.elastic else None)
     write_robustness(args.out, rob, verdicts)
     if args.elastic:
         write_gap_robustness(args.out, rows, plan, oat, missing)
