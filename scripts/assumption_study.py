@@ -291,8 +291,8 @@ def run_tasks(tasks, out, workers, resume, log, judge_only=False):
         walls[os.path.basename(path)] = wall
         cpus[os.path.basename(path)] = cpu
         done += 1
-        log(f"  [{done}/{len(todo)}] {vid} {t[6] if len(t) > 6 else RIGID} {t[2]} theta0={t[3]:g}: {wall:.0f} s "
-            f"({cpu:.0f} s CPU)")
+        log(f"  [{done}/{len(todo)}] {vid} {t[6] if len(t) > 6 else RIGID} {t[2]} theta0={t[3]:g}"
+            f"{' gap points' if t[7:8] == (GAP,) else ''}: {wall:.0f} s ({cpu:.0f} s CPU)")
 
     ProcessExecutor(workers).run(solve_task, todo, on_result=save)
     return rows, walls, cpus
