@@ -5,6 +5,7 @@ one-at-a-time stall metrics (hypothesis 1) and the flip thresholds.
     python scripts/assumption_report.py assumption_study [assumption_h2/h2.json] > /tmp/tables.md
     python scripts/assumption_report.py --elastic assumption_elastic > /tmp/elastic.md
     python scripts/assumption_report.py --update-correlation [docs/correlation.md]
+    python scripts/assumption_report.py --combined      # the robustness table of every statement
 
 --update-correlation rewrites the column "over the rotor's unknowns" of the statement table in
 docs/correlation.md from the robustness CSVs shipped in docs/figures (a link to
@@ -225,8 +226,47 @@ def update_correlation(path, cells):
     return "\n".join(lines)
 
 
+def combined_table(correlation_path, rigid_csv, elastic_csv, gap_csv=None, flips_csv=None):
+    """The robustness table of every statement (docs/assumptions.md, "The robustness table"):
+    the full run's verdict (docs/correlation.md), the correlation column's robustness cell (the
+    elastic study with its gap points where it judged the statement on as many rotors, else its
+    coarse grid, else the rigid study) and the bisected thresholds of flips.csv."""
+    import os
+    texts = _texts()
+    full = {}
+    lines = open(correlation_path).read().split("\n")
+    start = next(i for i, ln in enumerate(lines) if ln.startswith("| # | Fig. | seed statement | casrotor |"))
+    for ln in lines[start + 2:]:
+        if not ln.startswith("| "):
+            break
+        c = _cells(ln)
+        full[c[0]] = c[3].strip("*")
+    thresholds = {}
+    if flips_csv and os.path.isfile(flips_csv):
+        for r in read_csv(flips_csv):
+            thresholds.setdefault(r["statement"], []).append(
+                f"{r['unknown']} between {float(r['nominal_side']):.4g} ({r['verdict_nominal_side']}) and "
+                f"{float(r['flipped_side']):.4g} ({r['verdict_flipped_side']})")
+    cells = robustness_cells(rigid_csv, elastic_csv, gap_csv)
+    study_grid = {r["statement"]: r["nominal"] for r in read_csv(elastic_csv)}
+    if gap_csv and os.path.isfile(gap_csv):
+        study_grid |= {r["statement"]: r["nominal"] for r in read_csv(gap_csv)}
+    out = ["| # | Fig. | seed statement | full run (nominal, 0.05 grid) | nominal, study grid | over the rotor's "
+           "unknowns | bisected threshold |", "|---|---|---|---|---|---|---|"]
+    for sid, cell in cells.items():
+        fig, text = texts[sid]
+        cell = cell.replace(f" ([why]({ROBUSTNESS_ANCHOR}))", "")
+        out.append(f"| {sid} | {fig} | {text} | {full.get(sid, '(half of ' + sid[:-1] + ')')} | {study_grid[sid]} | "
+                   f"**{cell}** | {'; '.join(thresholds.get(sid, []))} |")
+    return "\n".join(out) + "\n"
+
+
 def main(argv=None):
     args = sys.argv[1:] if argv is None else argv
+    if args and args[0] == "--combined":  # the robustness table of every statement, shipped CSVs
+        print(combined_table("docs/correlation.md", SHIPPED["rigid"], SHIPPED["elastic"], SHIPPED["gap"],
+                             "docs/figures/assumptions_elastic_flips.csv"))
+        return 0
     if args and args[0] == "--update-correlation":  # docs/correlation.md from the shipped CSVs
         path = args[1] if len(args) > 1 else "docs/correlation.md"
         text = update_correlation(path, robustness_cells(SHIPPED["rigid"], SHIPPED["elastic"], SHIPPED["gap"]))
