@@ -80,3 +80,11 @@ def test_short_cells_name_the_flipping_ends_and_the_rotor_count(report):
     row = {"robustness": "differs for all sampled rotors (where computed)", "counts": "differs: 12; not computed: 2",
            "flips": ""}
     assert report._short(row) == "differs for all 12 rotors"
+
+
+def test_combined_table_has_every_statement_and_the_halves(report):
+    shipped = {k: str(ROOT / v) for k, v in report.SHIPPED.items()}
+    table = report.combined_table(str(ROOT / "docs" / "correlation.md"), shipped["rigid"], shipped["elastic"],
+                                  shipped["gap"], str(ROOT / "docs" / "figures" / "assumptions_elastic_flips.csv"))
+    ids = [report._cells(ln)[0] for ln in table.strip().split("\n")[2:]]
+    assert ids == [str(i) for i in range(53)] + ["10R", "21R"]
