@@ -158,9 +158,7 @@ SHIPPED = {"rigid": "docs/figures/assumptions_robustness.csv",
 def _short(row):
     """A robustness.csv row as a short cell: the verdict word and, for "depends", the ends that
     flip it; the number of rotors it was judged on."""
-    word = row["robustness"]
-    judged = sum(int(c.split(": ")[1]) for c in row["counts"].split("; ")
-                 if c.split(": ")[0] in ("agrees", "differs"))
+    word, judged = row["robustness"], _judged_rotors(row)
     if word.startswith("depends on"):
         return f"depends: {row['flips'].replace('; ', ', ')} ({judged} rotors)"
     if word.startswith(("agrees for all", "differs for all")):
@@ -171,11 +169,11 @@ def _short(row):
 
 
 def robustness_cells(rigid_csv, elastic_csv, gap_csv=None):
-    """{statement id: cell} of the correlation column: the elastic study's verdict over every
-    rotor with the gap points where robustness_gap.csv judged the statement on as many rotors as
-    the coarse grid did (the finer windows, docs/assumptions.md), else the coarse-grid one, else
-    the rigid study's (19 rotors, the rigid blade's own unknowns); statements both studies judged
-    carry both."""
+    """{statement id: cell} of the correlation column. First the elastic study's verdict with the
+    gap points (robustness_gap.csv, the windows as the 0.05 grid has them, over the rotors whose
+    gap stages ran), then its coarse-grid verdict where that is the only one or covers more
+    rotors (the joint sample has no gap points) or says otherwise, then the rigid study's (19
+    rotors, the rigid blade's own unknowns) where it judged the statement."""
     import os
     rigid = {r["statement"]: r for r in read_csv(rigid_csv)}
     elastic = {r["statement"]: r for r in read_csv(elastic_csv)}
@@ -184,20 +182,20 @@ def robustness_cells(rigid_csv, elastic_csv, gap_csv=None):
     cells = {}
     for sid in elastic:
         e, g, r = elastic[sid], gap.get(sid), rigid.get(sid)
-        if judged(g) and (not judged(e) or _rotors(g) >= _rotors(e)):
-            cell = f"{_short(g)}, gap grid"
-        elif judged(e):
-            cell = f"{_short(e)}, coarse grid"
-        else:
-            cell = None
-        if judged(r) and r["robustness"].startswith(("agrees", "differs", "depends")):
-            cell = (cell + "; " if cell else "") + f"rigid study: {_short(r)}"
-        cells[sid] = f"{cell or _short(e)} ([why]({ROBUSTNESS_ANCHOR}))"
+        parts = []
+        if judged(g):
+            parts.append(f"{_short(g)}, gap grid")
+        if judged(e) and (not parts or _judged_rotors(e) > _judged_rotors(g) or _short(e) != _short(g)):
+            parts.append(f"{_short(e)}, coarse grid")
+        if judged(r) and not r["robustness"].startswith("not judgeable"):
+            parts.append(f"rigid study: {_short(r)}")
+        cells[sid] = f"{'; '.join(parts) or _short(g or e)} ([why]({ROBUSTNESS_ANCHOR}))"
     return cells
 
 
-def _rotors(row):
-    return sum(int(c.split(": ")[1]) for c in row["counts"].split("; ") if c)
+def _judged_rotors(row):
+    return sum(int(c.split(": ")[1]) for c in row["counts"].split("; ")
+               if c and c.split(": ")[0] in ("agrees", "differs"))
 
 
 def _cells(line):
