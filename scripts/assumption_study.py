@@ -64,6 +64,11 @@ ELASTIC_INTERVALS = {"linear": 20, "quasisteady": 40, "dynamic-stall": 40}
 # almost 4 over the worst cold solve (the dynamic-stall theories keep their own limit, 40); one
 # halving lets a 0.15 step go through an intermediate point.
 ELASTIC_MAX_ITER = {"linear": 30, "quasisteady": 30}
+# A worker is replaced by a fresh process after this many branches: each variant rotor builds its
+# own models and solvers, and the caches bound their number, not their bytes; two workers of the
+# elastic study held 12 GB each after about 230 branches (session 7; the machine has 24 GB and
+# no swap). A fresh worker costs a few seconds of model building against 3-100 s per branch.
+TASKS_PER_WORKER = 40
 ELASTIC_HALVINGS = 1
 ALL_ANALYSES = (RIGID,) + ELASTIC
 # Stages in the order they are solved: (theory, analyses, collectives, variants). A variant is
@@ -294,7 +299,7 @@ def run_tasks(tasks, out, workers, resume, log, judge_only=False):
         log(f"  [{done}/{len(todo)}] {vid} {t[6] if len(t) > 6 else RIGID} {t[2]} theta0={t[3]:g}"
             f"{' gap points' if t[7:8] == (GAP,) else ''}: {wall:.0f} s ({cpu:.0f} s CPU)")
 
-    ProcessExecutor(workers).run(solve_task, todo, on_result=save)
+    ProcessExecutor(workers, max_tasks_per_worker=TASKS_PER_WORKER).run(solve_task, todo, on_result=save)
     return rows, walls, cpus
 
 

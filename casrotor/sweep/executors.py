@@ -85,14 +85,23 @@ class SerialExecutor(_Executor):
 
 class ProcessExecutor(_Executor):
     """A pool of ``workers`` spawned processes (default: number of CPUs, at most the number of
-    tasks). Each worker builds its CasADi models once and reuses them for the tasks it gets."""
+    tasks). Each worker builds its CasADi models once and reuses them for the tasks it gets.
+
+    max_tasks_per_worker: replace a worker by a fresh process after that many tasks (None: never).
+    The model and solver caches (casrotor.periodic.cache) are bounded in entries, not bytes: a
+    worker that solved 230 branches of different variant rotors of the elastic assumption study
+    held 12 GB (RSS, session 7), so a long study over many rotors recycles its workers."""
 
     kind = "processes"
 
-    def __init__(self, workers: int | None = None):
+    def __init__(self, workers: int | None = None, max_tasks_per_worker: int | None = None):
         if workers is not None and (not isinstance(workers, int) or workers < 1):
             raise InputError(f"workers must be a positive integer, got {workers!r}")
+        if max_tasks_per_worker is not None and (not isinstance(max_tasks_per_worker, int)
+                                                 or max_tasks_per_worker < 1):
+            raise InputError(f"max_tasks_per_worker must be a positive integer, got {max_tasks_per_worker!r}")
         self.workers = workers
+        self.max_tasks_per_worker = max_tasks_per_worker
 
     def run(self, fn, tasks, on_result=None):
         tasks = list(tasks)
@@ -105,7 +114,8 @@ class ProcessExecutor(_Executor):
         # workers ignore SIGINT: a terminal's Ctrl-C reaches the whole process group, and the
         # parent alone decides (it terminates them below), so no worker prints a traceback
         with ProcessPoolExecutor(max_workers=n, mp_context=get_context("spawn"),
-                                 initializer=interrupts.ignore_in_worker) as pool:
+                                 initializer=interrupts.ignore_in_worker,
+                                 max_tasks_per_child=self.max_tasks_per_worker) as pool:
             futures = {pool.submit(run_exclusive, fn, t): i for i, t in enumerate(tasks)}
             try:
                 for fut in as_completed(futures):
@@ -127,7 +137,7 @@ class ProcessExecutor(_Executor):
 
     def describe(self) -> dict:
         return {"kind": self.kind, "workers": self.workers or os.cpu_count() or 1,
-                "start_method": "spawn"}
+                "start_method": "spawn", "max_tasks_per_worker": self.max_tasks_per_worker}
 
 
 

@@ -110,3 +110,19 @@ def test_interrupted_process_run_stops_its_workers_at_once():
     # spawning two interpreters takes a few seconds here; waiting would take 60
     assert time.perf_counter() - start < 30.0
     assert calls == [0]
+
+
+def _worker_pid(_task):
+    return os.getpid()
+
+
+def test_workers_are_recycled_after_max_tasks_per_worker():
+    """max_tasks_per_worker = 1 on one worker: every task in a fresh process (so a long study's
+    caches are dropped with the process); without it, one process serves them all."""
+    recycled = ProcessExecutor(1, max_tasks_per_worker=1).run(_worker_pid, range(3))
+    kept = ProcessExecutor(1).run(_worker_pid, range(3))
+    assert len(set(recycled)) == 3 and len(set(kept)) == 1
+    assert ProcessExecutor(1, max_tasks_per_worker=2).describe()["max_tasks_per_worker"] == 2
+    for bad in (0, -1, 1.5):
+        with pytest.raises(InputError, match="max_tasks_per_worker"):
+            ProcessExecutor(1, max_tasks_per_worker=bad)
