@@ -93,10 +93,11 @@ def tally(out):
                      for w, ids in sorted(groups.items())) + "\n"
 
 
-def changes_table(out):
+def changes_table(out, name="variants.csv"):
     """Per variant: the statements whose verdict (agrees/differs) is not the nominal rotor's, and
-    how many statements were judged on it."""
-    rows = read_csv(f"{out}/variants.csv")
+    how many statements were judged on it (``name``: variants.csv, the coarse grid, or
+    variants_gap.csv, with the gap points)."""
+    rows = read_csv(f"{out}/{name}")
     nominal = next(r for r in rows if r["variant"] == "nominal")
     sids = [k for k in nominal if k.startswith("s") and k[1:2].isdigit()]
     lines = ["| variant | statements judged (agrees/differs on both) | verdict changed from nominal |", "|---|---|---|"]
@@ -279,6 +280,9 @@ def main(argv=None):
                 "flt-G1_trough_per_s_0", "flt-G1_onset_mu_3", "flt-G1_trough_mu_3")
         print("## Stall metrics per variant\n\n" + metrics_table(out, cols))
         print("## Verdict changes\n\n" + changes_table(out))
+        import os
+        if os.path.isfile(f"{out}/variants_gap.csv"):
+            print("## Verdict changes with the gap points\n\n" + changes_table(out, "variants_gap.csv"))
         print("## Flips\n\n" + flips_table(out))
         print("## Wall time per branch\n\n" + walls_table(out))
         return 0

@@ -578,8 +578,8 @@ def write_robustness(out, rob, verdicts, name="robustness.csv"):
 
 
 def write_gap_robustness(out, rows, plan, oat, missing):
-    """robustness_gap.csv: the verdicts on the coarse grid plus the gap points (GAP_MUS), over
-    the rotors that have gap points (the nominal rotor first; a variant once its gap stages
+    """robustness_gap.csv (and each rotor's verdicts, variants_gap.csv): the verdicts on the
+    coarse grid plus the gap points (GAP_MUS), over the rotors that have gap points (the nominal rotor first; a variant once its gap stages
     ran), beside robustness.csv's coarse-grid verdicts over every rotor. With the gap points
     the nominal verdicts can be set beside docs/correlation.md's 0.05-grid ones."""
     with_gap = {vid for vid, rs in rows.items() if any(_on_grid(r["mu"], GAP_MUS) for r in rs)}
@@ -590,6 +590,8 @@ def write_gap_robustness(out, rows, plan, oat, missing):
     verdicts = {vid: judge(judged[vid]) for vid, _, _ in sub}
     rob = robustness(verdicts, {v: o for v, o in oat.items() if v in with_gap}, verdicts["nominal"], missing)
     write_robustness(out, rob, verdicts, "robustness_gap.csv")
+    vrows = [{"variant": vid} | {f"s{sid}": v for sid, (v, _e) in verdicts[vid].items()} for vid, _, _ in sub]
+    write_csv(os.path.join(out, "variants_gap.csv"), vrows, list(vrows[0]))
 
 
 def main(argv=None):
