@@ -630,6 +630,8 @@ def study(args):
     t_start = time.perf_counter()
     log = lambda msg: print(msg, file=sys.stderr, flush=True)  # noqa: E731
     os.makedirs(os.path.join(args.out, "tasks"), exist_ok=True)
+    if args.figures_dir:  # made now, not found missing after hours of solving
+        os.makedirs(args.figures_dir, exist_ok=True)
     rotor = load_rotor()
     mus = TORNADO_MUS if args.quick else SEED_MUS
     branches = [b for b in BRANCHES if b[0] == "linear"] if args.quick else list(BRANCHES)
