@@ -501,6 +501,9 @@ def parse_args(argv):
                     help="comma-separated statement ids whose flips are bisected (default: the first --max-flips)")
     ap.add_argument("--bisect", action="store_true",
                     help="with --judge-only: still bisect the flips found (this solves branches)")
+    ap.add_argument("--bisect-grid", choices=("coarse", GAP), default="coarse",
+                    help="with --elastic: bisect the flips of the coarse-grid verdicts, or of the verdicts with the gap "
+                         "points (each evaluation then solves mu = 0, 0.15, 0.25, 0.3, 0.35, 0.4, 0.45, 0.55)")
     ap.add_argument("--stages", default="",
                     help="with --elastic: solve only these stages, in this order (e.g. 1,3,10,12-14); "
                          "--judge-only still judges every branch on disk")
@@ -584,7 +587,7 @@ def write_gap_robustness(out, rows, plan, oat, missing):
     the nominal verdicts can be set beside docs/correlation.md's 0.05-grid ones."""
     with_gap = {vid for vid, rs in rows.items() if any(_on_grid(r["mu"], GAP_MUS) for r in rs)}
     if "nominal" not in with_gap:
-        return
+        return None
     sub = [p for p in plan if p[0] in with_gap]
     judged = with_nominal_branches({vid: rows[vid] for vid in with_gap}, sub)
     verdicts = {vid: judge(judged[vid]) for vid, _, _ in sub}
@@ -592,6 +595,7 @@ def write_gap_robustness(out, rows, plan, oat, missing):
     write_robustness(out, rob, verdicts, "robustness_gap.csv")
     vrows = [{"variant": vid} | {f"s{sid}": v for sid, (v, _e) in verdicts[vid].items()} for vid, _, _ in sub]
     write_csv(os.path.join(out, "variants_gap.csv"), vrows, list(vrows[0]))
+    return rob, verdicts
 
 
 def main(argv=None):
@@ -669,11 +673,18 @@ def study(args):
                    ELASTIC_MUS if args.elastic else None, with_nominal_branches(rows, plan) if args.elastic else None)
     write_robustness(args.out, rob, verdicts)
     if args.elastic:
-        write_gap_robustness(args.out, rows, plan, oat, missing)
+        gap_judged = write_gap_robustness(args.out, rows, plan, oat, missing)
     if args.judge_only and not args.bisect:
         write_csv(os.path.join(args.out, "flips.csv"), [], ["statement", "unknown", "nominal_side", "flipped_side"])
     else:
-        bisect_flips(args, rob, verdicts, rows, rotor, mus, log)
+        if args.elastic and args.bisect_grid == GAP:
+            if gap_judged is None:
+                raise CasrotorError("--bisect-grid gap: no gap points on disk (the gap stages have not run)")
+            # the flips of the gap-grid verdicts, each evaluation one continuation over the
+            # coarse grid and the gap points together
+            bisect_flips(args, *gap_judged, rows, rotor, tuple(sorted(set(ELASTIC_MUS) | set(GAP_MUS))), log)
+        else:
+            bisect_flips(args, rob, verdicts, rows, rotor, mus, log)
     summary = {"variants": len(plan), "branches": len(tasks), "branches_on_disk": len(walls),
                "branch_wall_s": t_branches, "total_wall_s": time.perf_counter() - t_start,
                "samples": args.samples, "seed": args.seed, "intervals": ELASTIC_INTERVALS if args.elastic else args.intervals,

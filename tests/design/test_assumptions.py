@@ -430,3 +430,21 @@ def test_elastic_tornado_panels_at_the_issue_mu_once_every_variant_has_its_gap_p
     # one branch of the variant without its gap points: back to the coarse grid
     partial = rows(with_gap) + [dict(r, aero="quasisteady") for r in rows(coarse)]
     assert study.elastic_tornado_mus({"nominal": rows(with_gap), "oat_cm0=0": partial}, plan) == [0.0, 0.3, 0.45, 0.55]
+
+
+def test_bisect_on_the_gap_grid_without_gap_points_is_a_clear_error(tmp_path, capsys):
+    """--bisect-grid gap needs the gap stages' files: without them one line and a non-zero exit,
+    after the coarse-grid tables are written (nothing is lost)."""
+    import json
+    study = _study_script()
+    tasks = tmp_path / "tasks"
+    tasks.mkdir()
+    rows = [{"analysis": "flt-G1", "aero": "linear", "theta0_deg": 0.0, "mu": mu, "label": "lag-1",
+             "damping_per_s": 0.1 - 0.1 * mu, "frequency_per_rev": 0.6, "converged": True, "tracking": "ok",
+             "accuracy_per_s": ""} for mu in study.ELASTIC_MUS]
+    (tasks / "nominal__flt-G1__linear__0.json").write_text(json.dumps(
+        {"task": ["nominal", {}, "linear", 0.0, "flt-G1"], "rows": rows, "wall_time_s": 1.0, "cpu_time_s": 1.0}))
+    code = study.main(["--elastic", "--out", str(tmp_path), "--judge-only", "--bisect", "--bisect-grid", "gap"])
+    assert code != 0
+    assert "--bisect-grid gap: no gap points" in capsys.readouterr().err
+    assert (tmp_path / "robustness.csv").is_file()
