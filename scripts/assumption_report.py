@@ -243,9 +243,13 @@ def combined_table(correlation_path, rigid_csv, elastic_csv, gap_csv=None, flips
     thresholds = {}
     if flips_csv and os.path.isfile(flips_csv):
         for r in read_csv(flips_csv):
+            if not r["verdict_flipped_side"]:  # no midpoint flipped: the flip lies between the last one and the end
+                other = {"agrees": "differs", "differs": "agrees"}.get(r["verdict_nominal_side"], "?")
+                r = dict(r, verdict_flipped_side=f"{other}: the range end, no midpoint flipped")
             thresholds.setdefault(r["statement"], []).append(
                 f"{r['unknown']} between {float(r['nominal_side']):.4g} ({r['verdict_nominal_side']}) and "
-                f"{float(r['flipped_side']):.4g} ({r['verdict_flipped_side']})")
+                f"{float(r['flipped_side']):.4g} ({r['verdict_flipped_side']})"
+                + (f", {r['grid']} grid" if r.get("grid") else ""))
     cells = robustness_cells(rigid_csv, elastic_csv, gap_csv)
     study_grid = {r["statement"]: r["nominal"] for r in read_csv(elastic_csv)}
     if gap_csv and os.path.isfile(gap_csv):
