@@ -23,7 +23,7 @@ import sys
 
 from casrotor.design.assumptions import ranges_markdown
 from casrotor.design.verdict_robustness import RIGID_HALVES
-from casrotor.io import read_csv
+from casrotor.io import read_csv, write_text
 from casrotor.rotor import load_rotor
 from casrotor.seed.statements import SEED_STATEMENTS
 
@@ -227,9 +227,9 @@ def update_correlation(path, cells):
 
 def combined_table(correlation_path, rigid_csv, elastic_csv, gap_csv=None, flips_csv=None):
     """The robustness table of every statement (docs/assumptions.md, "The robustness table"):
-    the full run's verdict (docs/correlation.md), the correlation column's robustness cell (the
-    elastic study with its gap points where it judged the statement on as many rotors, else its
-    coarse grid, else the rigid study) and the bisected thresholds of flips.csv."""
+    the full run's verdict (docs/correlation.md), the nominal verdict on the study's grid, the
+    correlation column's robustness cell (robustness_cells) and the bisected brackets of
+    flips.csv (with its grid column, when it has one)."""
     import os
     texts = _texts()
     full = {}
@@ -273,7 +273,7 @@ def main(argv=None):
     if args and args[0] == "--update-correlation":  # docs/correlation.md from the shipped CSVs
         path = args[1] if len(args) > 1 else "docs/correlation.md"
         text = update_correlation(path, robustness_cells(SHIPPED["rigid"], SHIPPED["elastic"], SHIPPED["gap"]))
-        open(path, "w").write(text)
+        write_text(path, text)  # whole or not at all
         return 0
     if args and args[0] == "--elastic":
         out = args[1]
