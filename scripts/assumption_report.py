@@ -204,24 +204,35 @@ def _cells(line):
     return [c.strip() for c in re.split(r"(?<!\\)\|", line.strip())[1:-1]]
 
 
+STATEMENT_TABLE_HEAD = "| # | Fig. | seed statement | casrotor |"
+
+
+def statement_table(text):
+    """(lines, index of the header line, header cells, [row cells]) of the statement table of
+    docs/correlation.md in ``text``."""
+    lines = text.split("\n")
+    start = next(i for i, ln in enumerate(lines) if ln.startswith(STATEMENT_TABLE_HEAD))
+    rows = []
+    for ln in lines[start + 2:]:
+        if not ln.startswith("| "):
+            break
+        rows.append(_cells(ln))
+    return lines, start, _cells(lines[start]), rows
+
+
 def update_correlation(path, cells):
     """Rewrite the ROBUSTNESS_HEADER column of the statement table in ``path`` (added as the last
     column if absent) from ``cells`` ({statement id: text}); returns the new text."""
-    lines = open(path).read().split("\n")
-    start = next(i for i, ln in enumerate(lines) if ln.startswith("| # | Fig. | seed statement | casrotor |"))
-    head = _cells(lines[start])
+    lines, start, head, rows = statement_table(open(path).read())
     if ROBUSTNESS_HEADER not in head:
         head.append(ROBUSTNESS_HEADER)
         lines[start] = "| " + " | ".join(head) + " |"
         lines[start + 1] = "|" + "---|" * len(head)
     col = head.index(ROBUSTNESS_HEADER)
-    i = start + 2
-    while i < len(lines) and lines[i].startswith("| "):
-        row = _cells(lines[i])
+    for i, row in enumerate(rows, start + 2):
         row += [""] * (len(head) - len(row))
         row[col] = cells.get(row[0], "")
         lines[i] = "| " + " | ".join(row) + " |"
-        i += 1
     return "\n".join(lines)
 
 
@@ -232,14 +243,7 @@ def combined_table(correlation_path, rigid_csv, elastic_csv, gap_csv=None, flips
     flips.csv (with its grid column, when it has one)."""
     import os
     texts = _texts()
-    full = {}
-    lines = open(correlation_path).read().split("\n")
-    start = next(i for i, ln in enumerate(lines) if ln.startswith("| # | Fig. | seed statement | casrotor |"))
-    for ln in lines[start + 2:]:
-        if not ln.startswith("| "):
-            break
-        c = _cells(ln)
-        full[c[0]] = c[3].strip("*")
+    full = {c[0]: c[3].strip("*") for c in statement_table(open(correlation_path).read())[3]}
     thresholds = {}
     if flips_csv and os.path.isfile(flips_csv):
         for r in read_csv(flips_csv):

@@ -626,6 +626,8 @@ def study(args):
     stages = parse_stages(args.stages) if args.stages else None
     if stages and not args.elastic:
         raise CasrotorError("--stages selects stages of the elastic schedule: give --elastic too")
+    if args.bisect_grid == GAP and not args.elastic:
+        raise CasrotorError("--bisect-grid gap bisects the elastic study's flips: give --elastic too")
     if args.list_stages:
         rotor = load_rotor()
         for n, stage in enumerate(ELASTIC_SCHEDULE, 1):

@@ -24,15 +24,8 @@ def report():
 
 
 def _statement_rows(report, text):
-    lines = text.split("\n")
-    start = next(i for i, ln in enumerate(lines) if ln.startswith("| # | Fig. | seed statement | casrotor |"))
-    head = report._cells(lines[start])
-    rows = []
-    for ln in lines[start + 2:]:
-        if not ln.startswith("| "):
-            break
-        rows.append(dict(zip(head, report._cells(ln))))
-    return head, rows
+    _lines, _start, head, rows = report.statement_table(text)
+    return head, [dict(zip(head, row)) for row in rows]
 
 
 def test_every_statement_row_links_to_its_robustness_verdict(report):
